@@ -1,0 +1,114 @@
+cmake_minimum_required(VERSION 3.16)
+project(acslam CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+option(ACSLAM_WERROR "Treat warnings in project code as errors" OFF)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML2 REQUIRED tinyxml2)
+
+catkin_package(
+  INCLUDE_DIRS core/include plugins/include ros/include
+  LIBRARIES acslam_core acslam_plugin_algorithms acslam_ros
+  CATKIN_DEPENDS roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs)
+
+set(ACSLAM_WARNINGS -Wall -Wextra)
+if(ACSLAM_WERROR)
+  list(APPEND ACSLAM_WARNINGS -Werror)
+endif()
+
+# Third-party headers are SYSTEM so that -Wall -Wextra applies to project code only.
+include_directories(core/include plugins/include ros/include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR}
+                    ${YAML_CPP_INCLUDE_DIR} ${TINYXML2_INCLUDE_DIRS})
+
+# --- core: plain C++, no ROS ---------------------------------------------------------------
+add_library(acslam_core
+  core/src/config.cpp
+  core/src/frontier_pipeline.cpp
+  core/src/frontier_utils.cpp
+  core/src/grid_map.cpp
+  core/src/map_io.cpp
+  core/src/map_tools.cpp
+  core/src/parameters.cpp
+  core/src/plugin.cpp
+  core/src/plugin_catalog.cpp)
+target_compile_options(acslam_core PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_core ${OpenCV_LIBS} yaml-cpp ${TINYXML2_LIBRARIES})
+
+# --- plugins: algorithms in one plain library, pluginlib registration in thin glue libraries
+# (one per interface; names must match plugin_descriptions/*.xml) -----------------------------
+add_library(acslam_plugin_algorithms
+  plugins/frontier_detectors/opencv_frontier_detector.cpp
+  plugins/frontier_detectors/wavefront_frontier_detector.cpp
+  plugins/frontier_filters/basic_filters.cpp)
+target_compile_options(acslam_plugin_algorithms PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_plugin_algorithms acslam_core)
+
+add_library(acslam_frontier_detectors plugins/glue/frontier_detectors_export.cpp)
+add_library(acslam_frontier_filters plugins/glue/frontier_filters_export.cpp)
+foreach(lib acslam_frontier_detectors acslam_frontier_filters)
+  target_compile_options(${lib} PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(${lib} acslam_plugin_algorithms ${catkin_LIBRARIES})
+endforeach()
+set(ACSLAM_PLUGIN_LIBS acslam_frontier_detectors acslam_frontier_filters)
+
+# --- ROS glue --------------------------------------------------------------------------------
+add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp)
+target_compile_options(acslam_ros PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_ros acslam_core ${catkin_LIBRARIES})
+
+add_executable(acslam_cli tools/cli_main.cpp)
+target_compile_options(acslam_cli PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_cli acslam_ros acslam_core)
+
+add_executable(frontier_node ros/nodes/frontier_node.cpp)
+target_compile_options(frontier_node PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(frontier_node acslam_ros acslam_core ${catkin_LIBRARIES})
+
+install(TARGETS acslam_core acslam_ros acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
+        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS acslam_cli frontier_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY core/include/ plugins/include/ ros/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY plugin_descriptions launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# --- tests -----------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  get_filename_component(ACSLAM_REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
+  set(ACSLAM_TEST_DEFS
+      ACSLAM_SOURCE_DIR="${ACSLAM_REAL_SOURCE_DIR}"
+      ACSLAM_SHARED_DIR="${ACSLAM_REAL_SOURCE_DIR}/../shared")
+  # Algorithm tests: plain gtest, no ROS master, no pluginlib.
+  foreach(t test_grid_map_io test_parameters_config test_frontier_detectors)
+    catkin_add_gtest(${t} test/${t}.cpp)
+    target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
+    target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
+    target_link_libraries(${t} acslam_plugin_algorithms acslam_core gtest_main)
+  endforeach()
+  # Through pluginlib (needs the package environment, no master) and through the CLI binary.
+  foreach(t test_plugin_conformance test_cli)
+    catkin_add_gtest(${t} test/${t}.cpp)
+    target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS}
+                               ACSLAM_CLI="$<TARGET_FILE:acslam_cli>")
+    target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
+    target_link_libraries(${t} acslam_ros acslam_core ${catkin_LIBRARIES} gtest_main)
+    add_dependencies(${t} acslam_cli ${ACSLAM_PLUGIN_LIBS})
+  endforeach()
+
+  add_rostest_gtest(test_frontier_node_ros test/rostest/frontier_node.test test/rostest/test_frontier_node.cpp)
+  target_compile_definitions(test_frontier_node_ros PRIVATE ${ACSLAM_TEST_DEFS})
+  target_compile_options(test_frontier_node_ros PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(test_frontier_node_ros acslam_ros acslam_core ${catkin_LIBRARIES})
+  add_dependencies(test_frontier_node_ros frontier_node ${ACSLAM_PLUGIN_LIBS})
+endif()

@@ -1,0 +1,38 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>acslam</name>
+  <version>0.1.0</version>
+  <description>
+    Active collaborative visual SLAM: ORB-feature SLAM per robot, OctoMap height-band mapping,
+    frontier detection and filtering, goal allocation and re-localization as pluginlib plugins
+    chosen in YAML, OMPL planning and an ODE-based lightweight simulator.
+  </description>
+  <maintainer email="dev@acslam.invalid">acslam developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>roscpp</depend>
+  <depend>pluginlib</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>octomap</depend>
+  <depend>ompl</depend>
+  <depend>eigen</depend>
+  <depend>libopencv-dev</depend>
+  <depend>yaml-cpp</depend>
+  <depend>tinyxml2</depend>
+  <depend>libode-dev</depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+
+  <export>
+    <acslam plugin="${prefix}/plugin_descriptions/frontier_detectors.xml"/>
+    <acslam plugin="${prefix}/plugin_descriptions/frontier_filters.xml"/>
+  </export>
+</package>

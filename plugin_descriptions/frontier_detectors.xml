@@ -1,0 +1,40 @@
+<library path="lib/libacslam_frontier_detectors">
+  <class name="acslam::OpenCvFrontierDetector" type="acslam::OpenCvFrontierDetector"
+         base_class_type="acslam::FrontierDetector">
+    <description>
+      The paper's OpenCV detector: the grid as an image, Canny edges, edges next to obstacles
+      removed, free cells touching unknown on those edges grouped by contours into frontiers.
+    </description>
+    <param name="map" type="string" default="local" choices="local,merged,iou"
+           description="which map of the context to search"/>
+    <param name="free_threshold" type="int" default="25" min="1" max="100"
+           description="cells with 0 &lt;= value &lt; this are free"/>
+    <param name="occupied_threshold" type="int" default="65" min="1" max="100"
+           description="cells with value &gt;= this are obstacles"/>
+    <param name="canny_low" type="double" default="50" min="0" max="1000"
+           description="Canny hysteresis low threshold (a free/unknown step gives a gradient of 200)"/>
+    <param name="canny_high" type="double" default="150" min="0" max="1000"
+           description="Canny hysteresis high threshold"/>
+    <param name="obstacle_margin" type="int" default="2" min="0" max="50"
+           description="edges within this many cells of an obstacle are dropped"/>
+    <param name="min_radius" type="double" default="0" min="0" max="1000"
+           description="keep a frontier only if its enclosing circle is larger (cells); explORB-SLAM uses 5"/>
+  </class>
+  <class name="acslam::WavefrontFrontierDetector" type="acslam::WavefrontFrontierDetector"
+         base_class_type="acslam::FrontierDetector">
+    <description>
+      Wavefront frontier detection: BFS over known free space from the robot; each frontier
+      cell met starts a BFS that collects its 8-connected frontier. Finds reachable frontiers only.
+    </description>
+    <param name="map" type="string" default="local" choices="local,merged,iou"
+           description="which map of the context to search"/>
+    <param name="free_threshold" type="int" default="25" min="1" max="100"
+           description="cells with 0 &lt;= value &lt; this are free"/>
+    <param name="occupied_threshold" type="int" default="65" min="1" max="100"
+           description="cells with value &gt;= this are obstacles"/>
+    <param name="connectivity" type="int" default="8" min="4" max="8"
+           description="neighbourhood of the free-space BFS: 4 or 8"/>
+    <param name="start_search_radius" type="double" default="1.0" min="0" max="10"
+           description="if the robot's cell is not free, start from the nearest free cell within this radius (m)"/>
+  </class>
+</library>

@@ -1,0 +1,92 @@
+#include "acslam/plugins/opencv_frontier_detector.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include "acslam/errors.h"
+#include "acslam/frontier_utils.h"
+
+namespace acslam {
+
+void OpenCvFrontierDetector::onInitialize() {
+  const ParamSet& p = parameters();
+  map_ = p.getString("map");
+  thr_ = thresholdsFrom(p, id());
+  canny_low_ = p.getDouble("canny_low");
+  canny_high_ = p.getDouble("canny_high");
+  if (canny_low_ > canny_high_)
+    throw PluginError(id() + ": canny_low " + std::to_string(canny_low_) + " > canny_high " + std::to_string(canny_high_));
+  obstacle_margin_ = static_cast<int>(p.getInt("obstacle_margin"));
+  min_radius_ = p.getDouble("min_radius");
+}
+
+Frontiers OpenCvFrontierDetector::detect(const ExplorationContext& context) {
+  requireInitialized("OpenCvFrontierDetector::detect");
+  const GridMap* m = context.map(map_);
+  if (!m || m->empty()) return {};
+  return detectOnMap(*m);
+}
+
+Frontiers OpenCvFrontierDetector::detectOnMap(const GridMap& map) const {
+  const int w = map.width(), h = map.height();
+  if (w < 3 || h < 3) return {};
+  // Grid row y is image row y (no flip needed: the result goes back to grid cells).
+  cv::Mat img(h, w, CV_8UC1), obstacles(h, w, CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    unsigned char* ir = img.ptr<unsigned char>(y);
+    unsigned char* orow = obstacles.ptr<unsigned char>(y);
+    for (int x = 0; x < w; ++x) {
+      const int8_t v = map.at(x, y);
+      const bool occ = thr_.isOccupied(v);
+      ir[x] = occ ? 0 : (thr_.isFree(v) ? 255 : 205);
+      orow[x] = occ ? 255 : 0;
+    }
+  }
+  cv::Mat edges;
+  cv::Canny(img, edges, canny_low_, canny_high_);
+  // Edges within obstacle_margin of an obstacle are walls, not frontiers.
+  if (obstacle_margin_ > 0) {
+    cv::Mat grown;
+    const int k = 2 * obstacle_margin_ + 1;
+    cv::dilate(obstacles, grown, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+    edges.setTo(0, grown);
+  }
+  // Frontier cells: free cells touching unknown, on (or next to) a Canny edge.
+  cv::Mat near_edge;
+  cv::dilate(edges, near_edge, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  cv::Mat mask = cv::Mat::zeros(h, w, CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* er = near_edge.ptr<unsigned char>(y);
+    unsigned char* mr = mask.ptr<unsigned char>(y);
+    for (int x = 0; x < w; ++x)
+      if (er[x] && isFrontierCell(map, x, y, thr_)) mr[x] = 255;
+  }
+  // Group with external contours of the (slightly thickened) frontier mask.
+  cv::Mat thick;
+  cv::dilate(mask, thick, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(thick, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::Mat labels = cv::Mat::zeros(h, w, CV_32SC1);
+  for (std::size_t i = 0; i < contours.size(); ++i)
+    cv::drawContours(labels, contours, static_cast<int>(i), cv::Scalar(static_cast<int>(i) + 1), cv::FILLED);
+  std::vector<std::vector<Cell>> groups(contours.size());
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* mr = mask.ptr<unsigned char>(y);
+    const int* lr = labels.ptr<int>(y);
+    for (int x = 0; x < w; ++x)
+      if (mr[x] && lr[x] > 0) groups[static_cast<std::size_t>(lr[x] - 1)].push_back({x, y});
+  }
+  Frontiers out;
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    if (groups[i].empty()) continue;
+    if (min_radius_ > 0) {
+      cv::Point2f c;
+      float r = 0;
+      cv::minEnclosingCircle(contours[i], c, r);
+      if (r <= min_radius_) continue;
+    }
+    out.push_back(makeFrontier(map, std::move(groups[i]), id()));
+  }
+  return out;
+}
+
+}  // namespace acslam

@@ -1,0 +1,108 @@
+// The command-line tool: the frontier demo end to end, `plugins`, and bad input (one-line
+// error, non-zero exit, never a crash).
+#include <algorithm>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "test_helpers.h"
+
+using namespace acslam_test;
+
+namespace {
+
+std::string cli() { return ACSLAM_CLI; }
+
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+std::string defaultConfig() { return sourceDir() + "/config/frontiers.yaml"; }
+
+CommandResult frontiers(const std::string& args) { return runCommand(cli() + " frontiers " + args); }
+
+}  // namespace
+
+TEST(Cli, FrontierDemoOnTheRealHouse) {
+  const std::string out = makeTempDir() + "/demo";
+  const auto r = frontiers("--map " + houseMap() + " --config " + defaultConfig() + " --start 0 0 --radius 4 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "opencv")) << r.out;
+  EXPECT_TRUE(has(r.out, "wavefront")) << r.out;
+  EXPECT_TRUE(has(r.out, "frontiers: detected")) << r.out;
+  const cv::Mat png = cv::imread(out + "/frontiers.png");
+  EXPECT_FALSE(png.empty());
+  EXPECT_TRUE(fileExists(out + "/frontiers.csv"));
+  EXPECT_TRUE(fileExists(out + "/partial_map.yaml"));
+}
+
+TEST(Cli, FrontierDemoOnTheProjectMapWithDefaults) {
+  const std::string out = makeTempDir();
+  const auto r = frontiers("--map " + sourceDir() + "/maps/demo_house.yaml --config " + defaultConfig() + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "after filters")) << r.out;
+}
+
+TEST(Cli, UnknownDetectorListsDeclaredTypes) {
+  const std::string dir = makeTempDir();
+  writeFile(dir + "/c.yaml", "frontier_detectors: [d]\nd:\n  plugin: acslam::NoSuchDetector\n");
+  const auto r = frontiers("--map " + houseMap() + " --config " + dir + "/c.yaml --out " + dir);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_TRUE(has(r.out, "acslam::NoSuchDetector")) << r.out;
+  EXPECT_TRUE(has(r.out, "acslam::OpenCvFrontierDetector")) << r.out;
+  EXPECT_TRUE(has(r.out, "acslam::WavefrontFrontierDetector")) << r.out;
+  EXPECT_TRUE(has(r.out, dir + "/c.yaml:3")) << r.out;
+  EXPECT_EQ(lines(r.out), 1u) << r.out;
+}
+
+TEST(Cli, BadInputsAreOneLineErrors) {
+  const std::string dir = makeTempDir();
+  writeFile(dir + "/syntax.yaml", "frontier_detectors: [d\nd: {plugin: acslam::OpenCvFrontierDetector}\n");
+  writeFile(dir + "/garbage.png", "not an image at all");
+  writeFile(dir + "/corrupt.yaml", "image: garbage.png\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  cv::imwrite(dir + "/ok.pgm", cv::Mat(20, 20, CV_8UC1, cv::Scalar(254)));
+  writeFile(dir + "/res.yaml", "image: ok.pgm\nresolution: -1\norigin: [0, 0, 0]\n");
+  writeFile(dir + "/range.yaml", "frontier_detectors: [d]\nd: {plugin: acslam::OpenCvFrontierDetector, canny_low: 5000}\n");
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"--map " + dir + "/missing.yaml --config " + defaultConfig(), "missing.yaml"},
+      {"--map " + dir + "/corrupt.yaml --config " + defaultConfig(), "garbage.png"},
+      {"--map " + dir + "/res.yaml --config " + defaultConfig(), "resolution"},
+      {"--map " + houseMap() + " --config " + dir + "/syntax.yaml", "syntax.yaml:"},
+      {"--map " + houseMap() + " --config " + dir + "/range.yaml", "canny_low' = '5000' is out of range [0, 1000]"},
+      {"--map " + houseMap() + " --config " + dir + "/nope.yaml", "nope.yaml"},
+      {"--map " + houseMap() + " --config " + defaultConfig() + " --start 100 100", "outside the map"},
+      {"--map " + houseMap() + " --config " + defaultConfig() + " --radius -2", "--radius"},
+      {"--map " + houseMap() + " --config " + defaultConfig() + " --start 1 x", "'x' is not a number"},
+      {"--map " + houseMap() + " --config " + defaultConfig() + " --bogus", "--bogus"},
+  };
+  for (const auto& c : cases) {
+    const auto r = frontiers(c.args + " --out " + dir + "/out");
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.out;
+    EXPECT_TRUE(has(r.out, c.expect)) << c.args << "\n" << r.out;
+    EXPECT_EQ(lines(r.out), 1u) << c.args << "\n" << r.out;
+  }
+}
+
+TEST(Cli, StartInAWallIsRejected) {
+  const std::string dir = makeTempDir();
+  // a 10 x 10 map, all occupied except the centre
+  cv::Mat img(10, 10, CV_8UC1, cv::Scalar(0));
+  img.at<unsigned char>(5, 5) = 254;
+  cv::imwrite(dir + "/w.pgm", img);
+  writeFile(dir + "/w.yaml", "image: w.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  const auto r = frontiers("--map " + dir + "/w.yaml --config " + defaultConfig() + " --start 0.15 0.15 --out " + dir);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_TRUE(has(r.out, "not in a free cell")) << r.out;
+}
+
+TEST(Cli, PluginsListsEveryPluginWithParameters) {
+  const auto r = runCommand(cli() + " plugins");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* s : {"acslam::FrontierDetector", "acslam::OpenCvFrontierDetector", "acslam::WavefrontFrontierDetector",
+                        "acslam::FrontierFilter", "acslam::MinSizeFilter", "acslam::PassThroughFilter", "canny_low",
+                        "connectivity", "min_size", "[1, 1000000]", "one of {local, merged, iou}",
+                        "acslam::PathPlanner"})
+    EXPECT_TRUE(has(r.out, s)) << s << "\n" << r.out;
+}

@@ -1,0 +1,235 @@
+// Both frontier detectors and the basic filters on hand-made grids with known frontiers and
+// on the real house map; plugins are used directly (no pluginlib) with their declared defaults.
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "acslam/errors.h"
+#include "acslam/frontier_utils.h"
+#include "acslam/map_io.h"
+#include "acslam/map_tools.h"
+#include "acslam/plugins/basic_filters.h"
+#include "acslam/plugins/opencv_frontier_detector.h"
+#include "acslam/plugins/wavefront_frontier_detector.h"
+#include "test_helpers.h"
+
+using namespace acslam;
+using namespace acslam_test;
+
+namespace {
+
+ParamSet defaults(const std::string& base, const std::string& type) {
+  static const PluginCatalog cat = packageCatalog();
+  const auto* d = cat.find(base, type);
+  if (!d) throw std::runtime_error("not declared: " + type);
+  return d->defaults();
+}
+
+template <class T>
+std::unique_ptr<T> make(const std::string& type, const std::string& base,
+                        const std::vector<std::pair<std::string, ParamValue>>& overrides = {}) {
+  auto p = std::make_unique<T>();
+  ParamSet ps = defaults(base, type);
+  for (const auto& [k, v] : overrides) ps.set(k, v);
+  p->initialize("test", ps);
+  return p;
+}
+
+std::unique_ptr<OpenCvFrontierDetector> opencv() {
+  return make<OpenCvFrontierDetector>("acslam::OpenCvFrontierDetector", "acslam::FrontierDetector");
+}
+std::unique_ptr<WavefrontFrontierDetector> wavefront() {
+  return make<WavefrontFrontierDetector>("acslam::WavefrontFrontierDetector", "acslam::FrontierDetector");
+}
+
+// A 20 x 12 room with walls; the right wall has a 4-cell door (rows 4..7) opening to unknown.
+GridMap roomWithDoor() {
+  std::vector<std::string> rows;
+  rows.push_back(std::string(20, '#') + std::string(10, '?'));
+  for (int r = 1; r < 11; ++r) {
+    std::string row = "#" + std::string(18, '.') + ((r >= 4 && r <= 7) ? "." : "#") + std::string(10, '?');
+    rows.push_back(row);
+  }
+  rows.push_back(std::string(20, '#') + std::string(10, '?'));
+  return gridFromAscii(rows);
+}
+
+void expectAllCellsAreFrontierCells(const GridMap& map, const Frontiers& fs) {
+  OccupancyThresholds thr;
+  for (const auto& f : fs) {
+    EXPECT_EQ(f.size, static_cast<int>(f.cells.size()));
+    for (const Cell& c : f.cells) EXPECT_TRUE(isFrontierCell(map, c.x, c.y, thr)) << c.x << "," << c.y;
+    Cell pc;
+    ASSERT_TRUE(map.worldToCell(f.point, &pc));
+    EXPECT_TRUE(isFrontierCell(map, pc.x, pc.y, thr)) << "point must lie on a frontier cell";
+  }
+}
+
+}  // namespace
+
+TEST(FrontierCell, Definition) {
+  const GridMap m = gridFromAscii({"..?", "...", "###"});
+  OccupancyThresholds thr;
+  EXPECT_TRUE(isFrontierCell(m, 1, 2, thr));   // next to the unknown
+  EXPECT_TRUE(isFrontierCell(m, 1, 1, thr));   // diagonal neighbour
+  EXPECT_FALSE(isFrontierCell(m, 0, 1, thr));  // no unknown neighbour
+  EXPECT_FALSE(isFrontierCell(m, 2, 2, thr));  // unknown itself
+  EXPECT_FALSE(isFrontierCell(m, 1, 0, thr));  // occupied
+}
+
+TEST(Wavefront, DoorOfARoomIsOneFrontier) {
+  const GridMap m = roomWithDoor();
+  const auto fs = wavefront()->detectOnMap(m, m.cellCenter(5, 5));
+  ASSERT_EQ(fs.size(), 1u);
+  // The door cells (x = 19, rows 4..7 from the top = y 4..7) are free with unknown neighbours.
+  EXPECT_EQ(fs[0].size, 4);
+  for (const Cell& c : fs[0].cells) EXPECT_EQ(c.x, 19);
+  EXPECT_NEAR(fs[0].centroid.x, 1.95, 1e-9);
+  EXPECT_NEAR(fs[0].centroid.y, 0.6, 1e-9);
+  expectAllCellsAreFrontierCells(m, fs);
+}
+
+TEST(OpenCv, DoorOfARoomIsOneFrontier) {
+  const GridMap m = roomWithDoor();
+  // The door is next to the wall ends; with the default obstacle margin of 2 cells only its
+  // middle would survive, so use margin 0 to see the whole door.
+  auto d = make<OpenCvFrontierDetector>("acslam::OpenCvFrontierDetector", "acslam::FrontierDetector",
+                                        {{"obstacle_margin", int64_t{0}}});
+  const auto fs = d->detectOnMap(m);
+  ASSERT_EQ(fs.size(), 1u);
+  EXPECT_EQ(fs[0].size, 4);
+  EXPECT_NEAR(fs[0].point.x, 1.95, 1e-9);
+  expectAllCellsAreFrontierCells(m, fs);
+}
+
+TEST(BothDetectors, OpenHalfPlaneAndTwoSeparateFrontiers) {
+  // Left part free, right part unknown: one straight frontier along x = 9.
+  std::vector<std::string> rows(20, std::string(10, '.') + std::string(10, '?'));
+  const GridMap half = gridFromAscii(rows);
+  const auto w = wavefront()->detectOnMap(half, half.cellCenter(2, 10));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].size, 20);
+  const auto o = opencv()->detectOnMap(half);
+  ASSERT_EQ(o.size(), 1u);
+  EXPECT_GE(o[0].size, 18);  // Canny may drop the two border rows
+  EXPECT_LE(o[0].size, 20);
+  for (const Cell& c : o[0].cells) EXPECT_EQ(c.x, 9);
+
+  // A wall splits the boundary: two frontiers for both detectors.
+  for (int r = 8; r < 12; ++r) rows[static_cast<std::size_t>(r)] = std::string(10, '.') + "#" + std::string(9, '?');
+  const GridMap split = gridFromAscii(rows);
+  EXPECT_EQ(wavefront()->detectOnMap(split, split.cellCenter(2, 10)).size(), 2u);
+  EXPECT_EQ(opencv()->detectOnMap(split).size(), 2u);
+}
+
+TEST(BothDetectors, NoFrontierInFullyKnownOrUnknownMaps) {
+  const GridMap known = gridFromAscii({"#####", "#...#", "#...#", "#####"});
+  EXPECT_TRUE(wavefront()->detectOnMap(known, known.cellCenter(2, 1)).empty());
+  EXPECT_TRUE(opencv()->detectOnMap(known).empty());
+  const GridMap unknown(30, 30, 0.05);
+  EXPECT_TRUE(wavefront()->detectOnMap(unknown, {0.5, 0.5}).empty());
+  EXPECT_TRUE(opencv()->detectOnMap(unknown).empty());
+  const GridMap empty;
+  EXPECT_TRUE(opencv()->detectOnMap(empty).empty());
+}
+
+TEST(Wavefront, OnlyReachableFrontiers) {
+  // Two rooms separated by a full wall; the right room has a frontier the robot cannot reach.
+  std::vector<std::string> rows = {
+      "###########??",
+      "#....#.....??",
+      "#....#.....??",
+      "#....#.....??",
+      "###########??",
+  };
+  const GridMap m = gridFromAscii(rows);
+  EXPECT_TRUE(wavefront()->detectOnMap(m, m.cellCenter(2, 2)).empty());
+  EXPECT_EQ(wavefront()->detectOnMap(m, m.cellCenter(8, 2)).size(), 1u);
+  auto d = make<OpenCvFrontierDetector>("acslam::OpenCvFrontierDetector", "acslam::FrontierDetector",
+                                        {{"obstacle_margin", int64_t{0}}});
+  EXPECT_EQ(d->detectOnMap(m).size(), 1u);  // OpenCV sees every frontier, reachable or not
+}
+
+TEST(Wavefront, StartsFromNearestFreeCellWhenRobotCellIsNotFree) {
+  const GridMap m = roomWithDoor();
+  // robot on the wall cell (0, 5): the nearest free cell is within the default 1 m
+  EXPECT_EQ(wavefront()->detectOnMap(m, m.cellCenter(0, 5)).size(), 1u);
+  auto strict = make<WavefrontFrontierDetector>("acslam::WavefrontFrontierDetector", "acslam::FrontierDetector",
+                                                {{"start_search_radius", 0.0}});
+  EXPECT_TRUE(strict->detectOnMap(m, m.cellCenter(0, 5)).empty());
+}
+
+TEST(Detectors, DetectReadsTheConfiguredMapOfTheContext) {
+  const GridMap m = roomWithDoor();
+  ExplorationContext ctx;
+  RobotState r;
+  r.pose = {m.cellCenter(5, 5).x, m.cellCenter(5, 5).y, 0};
+  ctx.robots.push_back(r);  // no local map
+  ctx.merged_map = &m;
+  EXPECT_TRUE(wavefront()->detect(ctx).empty());
+  auto merged = make<WavefrontFrontierDetector>("acslam::WavefrontFrontierDetector", "acslam::FrontierDetector",
+                                                {{"map", std::string("merged")}});
+  EXPECT_EQ(merged->detect(ctx).size(), 1u);
+}
+
+TEST(Detectors, InvalidParameterCombinationsThrowOnInitialize) {
+  EXPECT_THROW((make<WavefrontFrontierDetector>("acslam::WavefrontFrontierDetector", "acslam::FrontierDetector",
+                                                {{"connectivity", int64_t{6}}})),
+               PluginError);
+  EXPECT_THROW((make<OpenCvFrontierDetector>("acslam::OpenCvFrontierDetector", "acslam::FrontierDetector",
+                                             {{"free_threshold", int64_t{90}}, {"occupied_threshold", int64_t{50}}})),
+               PluginError);
+  EXPECT_THROW((make<OpenCvFrontierDetector>("acslam::OpenCvFrontierDetector", "acslam::FrontierDetector",
+                                             {{"canny_low", 200.0}, {"canny_high", 100.0}})),
+               PluginError);
+  WavefrontFrontierDetector uninitialized;
+  ExplorationContext ctx;
+  EXPECT_THROW(uninitialized.detect(ctx), PluginError);
+}
+
+TEST(RealMap, HousePartialMapFrontiers) {
+  ASSERT_TRUE(fileExists(houseMap())) << "missing shared map " << houseMap();
+  const GridMap truth = loadMap(houseMap());
+  const Point2D start{0.0, 0.0};
+  Cell sc;
+  ASSERT_TRUE(truth.worldToCell(start, &sc));
+  ASSERT_EQ(truth.at(sc), 0) << "start must be free in the house map";
+  const GridMap partial = revealFrom(truth, start, 3.0);
+  const auto w = wavefront()->detectOnMap(partial, start);
+  const auto o = opencv()->detectOnMap(partial);
+  EXPECT_GE(w.size(), 2u);
+  EXPECT_GE(o.size(), 2u);
+  expectAllCellsAreFrontierCells(partial, w);
+  expectAllCellsAreFrontierCells(partial, o);
+  for (const auto* fs : {&w, &o})
+    for (const auto& f : *fs) EXPECT_LE(distance(f.point, start), 3.0 + 0.1);
+  // Every OpenCV frontier cell that is reachable is also a wavefront frontier cell.
+  std::set<std::pair<int, int>> wcells;
+  for (const auto& f : w)
+    for (const auto& c : f.cells) wcells.insert({c.x, c.y});
+  std::size_t total = 0, shared = 0;
+  for (const auto& f : o)
+    for (const auto& c : f.cells) {
+      ++total;
+      shared += wcells.count({c.x, c.y});
+    }
+  EXPECT_GT(static_cast<double>(shared), 0.8 * static_cast<double>(total));
+}
+
+TEST(Filters, MinSizeAndPassThrough) {
+  Frontiers fs(3);
+  fs[0].size = 3;
+  fs[1].size = 10;
+  fs[2].size = 5;
+  ExplorationContext ctx;
+  auto min5 = make<MinSizeFilter>("acslam::MinSizeFilter", "acslam::FrontierFilter");
+  const auto kept = min5->filter(ctx, fs);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].size, 10);
+  EXPECT_EQ(kept[1].size, 5);
+  auto min1 = make<MinSizeFilter>("acslam::MinSizeFilter", "acslam::FrontierFilter", {{"min_size", int64_t{1}}});
+  Frontiers points(1);  // a point frontier (size 0) counts as one cell
+  EXPECT_EQ(min1->filter(ctx, points).size(), 1u);
+  auto pass = make<PassThroughFilter>("acslam::PassThroughFilter", "acslam::FrontierFilter");
+  EXPECT_EQ(pass->filter(ctx, fs).size(), 3u);
+}

@@ -1,0 +1,79 @@
+// Small helpers shared by acslam's tests.
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "acslam/grid_map.h"
+#include "acslam/plugin_catalog.h"
+
+namespace acslam_test {
+
+inline std::string sourceDir() { return ACSLAM_SOURCE_DIR; }
+// ../shared beside the repository (real maps); tests that need it fail loudly without it.
+inline std::string sharedDir() { return ACSLAM_SHARED_DIR; }
+inline std::string houseMap() { return sharedDir() + "/maps/aws_small_house/map.yaml"; }
+inline std::string warehouseMap() { return sharedDir() + "/maps/aws_small_warehouse/map.yaml"; }
+
+inline bool fileExists(const std::string& p) { return std::ifstream(p).good(); }
+
+// A fresh temporary directory per call.
+inline std::string makeTempDir() {
+  std::string tmpl = "/tmp/acslam_test_XXXXXX";
+  std::vector<char> buf(tmpl.begin(), tmpl.end());
+  buf.push_back('\0');
+  const char* d = mkdtemp(buf.data());
+  if (!d) throw std::runtime_error("mkdtemp failed");
+  return d;
+}
+
+inline void writeFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// The catalog of this package's plugin descriptions, read directly (no pluginlib).
+inline acslam::PluginCatalog packageCatalog() {
+  return acslam::PluginCatalog::fromXmlFiles({sourceDir() + "/plugin_descriptions/frontier_detectors.xml",
+                                              sourceDir() + "/plugin_descriptions/frontier_filters.xml"});
+}
+
+// Grid from rows of characters, first string = top row: '.' free, '#' occupied, '?' unknown.
+inline acslam::GridMap gridFromAscii(const std::vector<std::string>& rows, double res = 0.1) {
+  const int h = static_cast<int>(rows.size()), w = static_cast<int>(rows[0].size());
+  acslam::GridMap m(w, h, res);
+  for (int r = 0; r < h; ++r)
+    for (int x = 0; x < w; ++x) {
+      const char c = rows[static_cast<std::size_t>(r)][static_cast<std::size_t>(x)];
+      m.set(x, h - 1 - r, c == '.' ? 0 : (c == '#' ? 100 : -1));
+    }
+  return m;
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+inline CommandResult runCommand(const std::string& cmd) {
+  CommandResult r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace acslam_test
