@@ -1,0 +1,52 @@
+// GridMap <-> nav_msgs/OccupancyGrid and frontier messages (no ROS master needed).
+#include <cmath>
+
+#include "acslam/errors.h"
+#include "acslam/ros/conversions.h"
+#include "test_helpers.h"
+
+using namespace acslam;
+
+TEST(Conversions, OccupancyGridRoundTripKeepsValuesAndRotatedOrigin) {
+  GridMap m(4, 3, 0.25, {1.5, -2.0, 0.3});
+  m.set(0, 0, 0);
+  m.set(3, 2, 100);
+  m.set(1, 1, 42);
+  const auto msg = toOccupancyGrid(m, "map", ros::Time(12.5));
+  EXPECT_EQ(msg.header.frame_id, "map");
+  EXPECT_EQ(msg.info.width, 4u);
+  EXPECT_EQ(msg.info.height, 3u);
+  EXPECT_EQ(msg.data[static_cast<std::size_t>(2 * 4 + 3)], 100);
+  const GridMap back = fromOccupancyGrid(msg);
+  EXPECT_EQ(back.data(), m.data());
+  EXPECT_NEAR(back.origin().yaw, 0.3, 1e-6);
+  EXPECT_NEAR(back.origin().x, 1.5, 1e-9);
+  EXPECT_NEAR(back.resolution(), 0.25, 1e-6);
+}
+
+TEST(Conversions, InconsistentMessagesAreRejected) {
+  nav_msgs::OccupancyGrid msg;
+  msg.info.width = 3;
+  msg.info.height = 3;
+  msg.info.resolution = 0.05f;
+  msg.data.assign(8, 0);
+  EXPECT_THROW(fromOccupancyGrid(msg), MapError);
+  msg.data.assign(9, 0);
+  msg.info.resolution = 0.0f;
+  EXPECT_THROW(fromOccupancyGrid(msg), MapError);
+}
+
+TEST(Conversions, FrontiersToPoseArrayAndMarkers) {
+  GridMap m(10, 10, 0.1);
+  Frontier f;
+  f.point = {0.35, 0.45};
+  f.cells = {{3, 4}, {3, 5}};
+  f.size = 2;
+  const auto poses = toPoseArray({f}, "map", ros::Time(1.0));
+  ASSERT_EQ(poses.poses.size(), 1u);
+  EXPECT_DOUBLE_EQ(poses.poses[0].position.x, 0.35);
+  const auto markers = toMarkers(m, {f}, "map", ros::Time(1.0), "frontiers");
+  ASSERT_EQ(markers.markers.size(), 2u);
+  EXPECT_EQ(markers.markers[0].points.size(), 2u);
+  EXPECT_EQ(markers.markers[1].points.size(), 1u);
+}
