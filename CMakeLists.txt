@@ -9,17 +9,20 @@ endif()
 option(ACSLAM_WERROR "Treat warnings in project code as errors" OFF)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs)
+  roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs rosgraph_msgs
+  tf2_msgs)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED tinyxml2)
+pkg_check_modules(ODE REQUIRED ode)  # ODE has no CMake config; Debian builds it in double precision
 
 catkin_package(
-  INCLUDE_DIRS core/include plugins/include ros/include
-  LIBRARIES acslam_core acslam_plugin_algorithms acslam_ros
-  CATKIN_DEPENDS roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs)
+  INCLUDE_DIRS core/include plugins/include ros/include sim_ode/include
+  LIBRARIES acslam_core acslam_plugin_algorithms acslam_ros acslam_sim
+  CATKIN_DEPENDS roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs
+                 rosgraph_msgs tf2_msgs)
 
 set(ACSLAM_WARNINGS -Wall -Wextra)
 if(ACSLAM_WERROR)
@@ -27,9 +30,9 @@ if(ACSLAM_WERROR)
 endif()
 
 # Third-party headers are SYSTEM so that -Wall -Wextra applies to project code only.
-include_directories(core/include plugins/include ros/include)
+include_directories(core/include plugins/include ros/include sim_ode/include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR}
-                    ${YAML_CPP_INCLUDE_DIR} ${TINYXML2_INCLUDE_DIRS})
+                    ${YAML_CPP_INCLUDE_DIR} ${TINYXML2_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
 
 # --- core: plain C++, no ROS ---------------------------------------------------------------
 add_library(acslam_core
@@ -44,6 +47,21 @@ add_library(acslam_core
   core/src/plugin_catalog.cpp)
 target_compile_options(acslam_core PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(acslam_core ${OpenCV_LIBS} yaml-cpp ${TINYXML2_LIBRARIES})
+
+# --- sim_ode: the ODE world simulator, plain C++ ----------------------------------------------
+add_library(acslam_sim
+  sim_ode/src/geometry.cpp
+  sim_ode/src/physics.cpp
+  sim_ode/src/renderer.cpp
+  sim_ode/src/simulator.cpp
+  sim_ode/src/visualize.cpp
+  sim_ode/src/world.cpp)
+target_compile_options(acslam_sim PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_sim acslam_core ${ODE_LIBRARIES} ${OpenCV_LIBS})
+
+add_executable(acslam_sim_cli tools/sim_main.cpp)
+target_compile_options(acslam_sim_cli PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_sim_cli acslam_sim)
 
 # --- plugins: algorithms in one plain library, pluginlib registration in thin glue libraries
 # (one per interface; names must match plugin_descriptions/*.xml) -----------------------------
@@ -63,9 +81,9 @@ endforeach()
 set(ACSLAM_PLUGIN_LIBS acslam_frontier_detectors acslam_frontier_filters)
 
 # --- ROS glue --------------------------------------------------------------------------------
-add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp)
+add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp ros/src/sim_conversions.cpp)
 target_compile_options(acslam_ros PRIVATE ${ACSLAM_WARNINGS})
-target_link_libraries(acslam_ros acslam_core ${catkin_LIBRARIES})
+target_link_libraries(acslam_ros acslam_sim acslam_core ${catkin_LIBRARIES})
 
 add_executable(acslam_cli tools/cli_main.cpp)
 target_compile_options(acslam_cli PRIVATE ${ACSLAM_WARNINGS})
@@ -75,12 +93,16 @@ add_executable(frontier_node ros/nodes/frontier_node.cpp)
 target_compile_options(frontier_node PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(frontier_node acslam_ros acslam_core ${catkin_LIBRARIES})
 
-install(TARGETS acslam_core acslam_ros acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
+add_executable(sim_ode ros/nodes/sim_ode_node.cpp)
+target_compile_options(sim_ode PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(sim_ode acslam_ros acslam_sim ${catkin_LIBRARIES})
+
+install(TARGETS acslam_core acslam_ros acslam_sim acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS acslam_cli frontier_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY core/include/ plugins/include/ ros/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY plugin_descriptions launch config maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(TARGETS acslam_cli acslam_sim_cli frontier_node sim_ode RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY core/include/ plugins/include/ ros/include/ sim_ode/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY plugin_descriptions launch config maps worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # --- tests -----------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -95,6 +117,13 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
     target_link_libraries(${t} acslam_plugin_algorithms acslam_core gtest_main)
+  endforeach()
+  # Simulator tests: plain gtest.
+  foreach(t test_sim_world test_sim_physics test_sim_sensors)
+    catkin_add_gtest(${t} test/${t}.cpp)
+    target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
+    target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
+    target_link_libraries(${t} acslam_sim acslam_core ${OpenCV_LIBS} gtest_main)
   endforeach()
   # Through pluginlib (needs the package environment, no master) and through the CLI binary.
   foreach(t test_plugin_conformance test_cli test_ros_conversions)
@@ -111,4 +140,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_frontier_node_ros PRIVATE ${ACSLAM_WARNINGS})
   target_link_libraries(test_frontier_node_ros acslam_ros acslam_core ${catkin_LIBRARIES})
   add_dependencies(test_frontier_node_ros frontier_node ${ACSLAM_PLUGIN_LIBS})
+
+  add_rostest_gtest(test_sim_ode_ros test/rostest/sim_ode.test test/rostest/test_sim_ode_node.cpp)
+  target_compile_options(test_sim_ode_ros PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(test_sim_ode_ros ${catkin_LIBRARIES})
+  add_dependencies(test_sim_ode_ros sim_ode)
 endif()

@@ -20,6 +20,9 @@
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>tf2_msgs</depend>
   <depend>octomap</depend>
   <depend>ompl</depend>
   <depend>eigen</depend>

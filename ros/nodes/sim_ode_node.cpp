@@ -1,0 +1,191 @@
+// sim_ode node: runs the ODE world simulator and publishes what a Gazebo simulation would.
+//
+// Parameters: ~world (world YAML, required), ~seed (1), ~rtf (real-time factor to pace to;
+// 0 = as fast as possible; default 1), ~tf_rate (Hz, sim time, 50), ~odom_rate (50),
+// ~uav_pattern (true: UAVs fly a lawnmower over the world), ~uav_spacing (2.0 m), ~uav_speed (1.0 m/s).
+// Publishes /clock every step (10 ms of sim time); tf: map -> <robot>/odom (spawn pose, static),
+// <robot>/odom -> <robot>/base_link (wheel odometry), <robot>/base_link -> <robot>/camera_link
+// -> <robot>/camera_optical_frame (static); <robot>/odom (nav_msgs/Odometry);
+// <robot>/camera/depth/image_raw (32FC1), <robot>/camera/rgb/image_raw (mono8) and their
+// camera_info; <robot>/scan (LaserScan). Subscribes <robot>/cmd_vel (geometry_msgs/Twist).
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2/LinearMath/Quaternion.h>
+
+#include <chrono>
+#include <thread>
+
+#include "acslam/errors.h"
+#include "acslam/ros/sim_conversions.h"
+#include "acslam/sim/simulator.h"
+
+namespace {
+
+geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child, double x, double y,
+                                          double z, double yaw, const ros::Time& t) {
+  geometry_msgs::TransformStamped m;
+  m.header.frame_id = parent;
+  m.header.stamp = t;
+  m.child_frame_id = child;
+  m.transform.translation.x = x;
+  m.transform.translation.y = y;
+  m.transform.translation.z = z;
+  m.transform.rotation.z = std::sin(0.5 * yaw);
+  m.transform.rotation.w = std::cos(0.5 * yaw);
+  return m;
+}
+
+struct AgentIo {
+  ros::Publisher odom, depth, depth_info, rgb, rgb_info, scan;
+  ros::Subscriber cmd;
+  std::vector<acslam::Point2D> pattern;
+  std::size_t next_wp = 0;
+  ros::Time last_cmd;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "sim_ode");
+  ros::NodeHandle nh, pnh("~");
+  std::string world_path;
+  if (!pnh.getParam("world", world_path) || world_path.empty()) {
+    ROS_FATAL("sim_ode: parameter ~world (path of a world YAML) is required");
+    return 2;
+  }
+  int seed = 1;
+  double rtf = 1.0, tf_rate = 50.0, odom_rate = 50.0, spacing = 2.0, uav_speed = 1.0;
+  bool uav_pattern = true;
+  pnh.param("seed", seed, 1);
+  pnh.param("rtf", rtf, 1.0);
+  pnh.param("tf_rate", tf_rate, 50.0);
+  pnh.param("odom_rate", odom_rate, 50.0);
+  pnh.param("uav_pattern", uav_pattern, true);
+  pnh.param("uav_spacing", spacing, 2.0);
+  pnh.param("uav_speed", uav_speed, 1.0);
+  if (seed < 0 || rtf < 0 || tf_rate <= 0 || odom_rate <= 0 || spacing <= 0 || uav_speed <= 0) {
+    ROS_FATAL("sim_ode: out-of-range parameter (seed >= 0, rtf >= 0, tf_rate > 0, odom_rate > 0, uav_spacing > 0, uav_speed > 0)");
+    return 2;
+  }
+  std::unique_ptr<acslam::sim::World> world;
+  try {
+    world = acslam::sim::openWorld(world_path);
+  } catch (const acslam::Error& e) {
+    ROS_FATAL("sim_ode: %s", e.what());
+    return 2;
+  }
+  acslam::sim::Simulator sim(*world, {0.01, static_cast<uint64_t>(seed)});
+  ros::Publisher clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
+  tf2_ros::TransformBroadcaster tf;
+  tf2_ros::StaticTransformBroadcaster static_tf;
+  std::vector<AgentIo> io(sim.agents());
+  std::vector<geometry_msgs::TransformStamped> statics;
+  for (std::size_t i = 0; i < sim.agents(); ++i) {
+    const auto& r = sim.robot(i);
+    const std::string ns = r.name + "/";
+    AgentIo& a = io[i];
+    a.odom = nh.advertise<nav_msgs::Odometry>(ns + "odom", 50);
+    a.depth = nh.advertise<sensor_msgs::Image>(ns + "camera/depth/image_raw", 2);
+    a.depth_info = nh.advertise<sensor_msgs::CameraInfo>(ns + "camera/depth/camera_info", 2);
+    a.rgb = nh.advertise<sensor_msgs::Image>(ns + "camera/rgb/image_raw", 2);
+    a.rgb_info = nh.advertise<sensor_msgs::CameraInfo>(ns + "camera/rgb/camera_info", 2);
+    if (r.laser.enabled) a.scan = nh.advertise<sensor_msgs::LaserScan>(ns + "scan", 5);
+    if (r.type == acslam::sim::AgentType::Ground) {
+      a.cmd = nh.subscribe<geometry_msgs::Twist>(ns + "cmd_vel", 1, [&sim, i, &io](const geometry_msgs::Twist::ConstPtr& m) {
+        sim.setCommand(i, m->linear.x, m->angular.z);
+        io[i].last_cmd = ros::Time(sim.time());
+      });
+    } else if (uav_pattern) {
+      a.pattern = acslam::sim::lawnmower(world->geometry->contentBounds(), spacing, 0.5);
+    }
+    const ros::Time t0(0.0);
+    statics.push_back(transform("map", ns + "odom", r.pose.x, r.pose.y, 0.0, r.pose.yaw, t0));
+    const double cam_z = r.type == acslam::sim::AgentType::Ground ? r.camera.mount_height : 0.0;
+    auto cam = transform(ns + "base_link", ns + "camera_link", 0.0, 0.0, cam_z, 0.0, t0);
+    // camera_link (x forward) -> optical frame (z forward, x right, y down), then the pitch
+    const double p = r.camera.pitch_deg * M_PI / 180.0;
+    tf2::Quaternion q_pitch, q_opt;
+    q_pitch.setRPY(0.0, -p, 0.0);
+    q_opt.setRPY(-M_PI / 2, 0.0, -M_PI / 2);
+    const tf2::Quaternion q = q_pitch * q_opt;
+    auto opt = transform(ns + "camera_link", ns + "camera_optical_frame", 0.0, 0.0, 0.0, 0.0, t0);
+    opt.transform.rotation.x = q.x();
+    opt.transform.rotation.y = q.y();
+    opt.transform.rotation.z = q.z();
+    opt.transform.rotation.w = q.w();
+    statics.push_back(cam);
+    statics.push_back(opt);
+  }
+  static_tf.sendTransform(statics);
+
+  sim.onCamera([&](std::size_t i, const acslam::sim::CameraFrame& f) {
+    const ros::Time t(f.stamp);
+    const std::string frame = sim.robot(i).name + "/camera_optical_frame";
+    io[i].depth.publish(acslam::toDepthImage(f, frame, t));
+    io[i].rgb.publish(acslam::toIntensityImage(f, frame, t));
+    const auto info = acslam::toCameraInfo(sim.robot(i).camera, frame, t);
+    io[i].depth_info.publish(info);
+    io[i].rgb_info.publish(info);
+  });
+  sim.onScan([&](std::size_t i, const acslam::sim::LaserScanData& s) {
+    if (io[i].scan) io[i].scan.publish(acslam::toLaserScan(s, sim.robot(i).name + "/base_link", ros::Time(s.stamp),
+                                                           1.0 / sim.robot(i).laser.rate_hz));
+  });
+  const long tf_every = std::max(1L, std::lround(1.0 / (tf_rate * sim.stepSize())));
+  const long odom_every = std::max(1L, std::lround(1.0 / (odom_rate * sim.stepSize())));
+  ROS_INFO("sim_ode: world '%s' (%zu agents, free area %.1f m2), rtf %.1f", world->spec.name.c_str(), sim.agents(),
+           world->free_area_m2, rtf);
+  const auto wall0 = std::chrono::steady_clock::now();
+  long k = 0;
+  while (ros::ok()) {
+    ros::spinOnce();
+    for (std::size_t i = 0; i < sim.agents(); ++i) {
+      AgentIo& a = io[i];
+      if (!a.pattern.empty() && sim.waypointReached(i)) {
+        const auto& p = a.pattern[a.next_wp++ % a.pattern.size()];
+        sim.setWaypoint(i, p.x, p.y, uav_speed);
+      }
+      // cmd_vel timeout (0.5 s of sim time), as robot bases do
+      if (sim.robot(i).type == acslam::sim::AgentType::Ground && sim.time() - a.last_cmd.toSec() > 0.5)
+        sim.setCommand(i, 0.0, 0.0);
+    }
+    sim.step();
+    ++k;
+    const ros::Time now(sim.time());
+    rosgraph_msgs::Clock c;
+    c.clock = now;
+    clock_pub.publish(c);
+    if (k % tf_every == 0 || k % odom_every == 0) {
+      for (std::size_t i = 0; i < sim.agents(); ++i) {
+        const auto& r = sim.robot(i);
+        const acslam::Pose2D o = sim.odometry(i);
+        const double z = r.type == acslam::sim::AgentType::Uav ? sim.truth(i).z : 0.0;
+        if (k % tf_every == 0) tf.sendTransform(transform(r.name + "/odom", r.name + "/base_link", o.x, o.y, z, o.yaw, now));
+        if (k % odom_every == 0) {
+          nav_msgs::Odometry od;
+          od.header.stamp = now;
+          od.header.frame_id = r.name + "/odom";
+          od.child_frame_id = r.name + "/base_link";
+          od.pose.pose.position.x = o.x;
+          od.pose.pose.position.y = o.y;
+          od.pose.pose.position.z = z;
+          od.pose.pose.orientation.z = std::sin(0.5 * o.yaw);
+          od.pose.pose.orientation.w = std::cos(0.5 * o.yaw);
+          const auto s = sim.truth(i);
+          od.twist.twist.linear.x = s.v;
+          od.twist.twist.angular.z = s.w;
+          io[i].odom.publish(od);
+        }
+      }
+    }
+    if (rtf > 0) {
+      const auto target = wall0 + std::chrono::duration<double>(sim.time() / rtf);
+      std::this_thread::sleep_until(target);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,108 @@
+// Simulator: lockstep world of sim_ode. Every step() advances physics by a fixed step
+// (default 10 ms), integrates each ground robot's noisy wheel odometry, records the true
+// trajectories (for metrics only) and renders the sensors that are due and have a listener,
+// at their rates in simulated time. Deterministic for a given world and seed.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "acslam/sim/geometry.h"
+#include "acslam/sim/physics.h"
+#include "acslam/sim/renderer.h"
+
+namespace acslam {
+namespace sim {
+
+struct SimConfig {
+  double step = 0.01;  // s
+  uint64_t seed = 1;
+};
+
+struct TrajectoryPoint {
+  double t = 0;
+  double x = 0, y = 0, yaw = 0;
+};
+
+class Simulator {
+ public:
+  using CameraCallback = std::function<void(std::size_t agent, const CameraFrame&)>;
+  using ScanCallback = std::function<void(std::size_t agent, const LaserScanData&)>;
+
+  Simulator(const World& world, SimConfig config = {});
+
+  double time() const { return time_; }
+  double stepSize() const { return config_.step; }
+  std::size_t agents() const { return robots_.size(); }
+  const RobotSpec& robot(std::size_t i) const { return robots_.at(i); }
+  const World& world() const { return world_; }
+
+  void setCommand(std::size_t agent, double v, double w) { physics_->setCommand(agent, v, w); }
+  void setWaypoint(std::size_t agent, double x, double y, double speed) { physics_->setWaypoint(agent, x, y, speed); }
+  bool waypointReached(std::size_t agent) const { return physics_->waypointReached(agent); }
+
+  // Sensors are rendered only when a callback is set.
+  void onCamera(CameraCallback cb) { camera_cb_ = std::move(cb); }
+  void onScan(ScanCallback cb) { scan_cb_ = std::move(cb); }
+
+  void step();
+  void runFor(double seconds);
+
+  // Wheel odometry in the robot's odom frame (identity at spawn); UAVs report their true pose
+  // relative to the spawn pose (they have no wheels).
+  Pose2D odometry(std::size_t agent) const { return odom_.at(agent); }
+  double odometryDistance(std::size_t agent) const { return odom_dist_.at(agent); }
+  // Ground truth, for metrics and tests only.
+  BodyState truth(std::size_t agent) const { return physics_->state(agent); }
+  const std::vector<TrajectoryPoint>& trajectory(std::size_t agent) const { return traj_.at(agent); }
+  int contacts(std::size_t agent) const { return physics_->contacts(agent); }
+
+  // Renders now, regardless of rates (used by demos and tests).
+  CameraPose cameraPose(std::size_t agent) const;
+  void renderCamera(std::size_t agent, CameraFrame* out);
+  void renderScan(std::size_t agent, LaserScanData* out);
+
+  std::size_t framesRendered() const { return frames_; }
+  std::size_t scansRendered() const { return scans_; }
+
+ private:
+  const World& world_;
+  SimConfig config_;
+  std::vector<RobotSpec> robots_;
+  std::unique_ptr<Physics> physics_;
+  Renderer renderer_;
+  double time_ = 0;
+  long step_count_ = 0;
+  std::vector<std::mt19937_64> rng_;
+  std::vector<Pose2D> odom_;
+  std::vector<double> odom_dist_;
+  std::vector<BodyState> last_;
+  std::vector<std::vector<TrajectoryPoint>> traj_;
+  std::vector<long> next_camera_, next_scan_;  // in steps
+  CameraCallback camera_cb_;
+  ScanCallback scan_cb_;
+  CameraFrame frame_;
+  LaserScanData scan_;
+  std::size_t frames_ = 0, scans_ = 0;
+};
+
+// Boustrophedon waypoints over `bounds` shrunk by `margin`, lines `spacing` apart along x.
+std::vector<Point2D> lawnmower(const Bounds& bounds, double spacing, double margin);
+
+// The scripted pattern of the demo and the benchmark: drive forward, turn away from what the
+// laser sees ahead, change heading at random now and then. Uses only the robot's own scan.
+class WanderController {
+ public:
+  explicit WanderController(uint64_t seed) : rng_(seed) {}
+  void update(const LaserScanData& scan, double t, double* v, double* w);
+
+ private:
+  std::mt19937_64 rng_;
+  double turn_until_ = -1, turn_dir_ = 1, next_change_ = 0, bias_ = 0;
+};
+
+}  // namespace sim
+}  // namespace acslam

@@ -1,0 +1,462 @@
+#include "acslam/sim/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace acslam {
+namespace sim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTexel = 0.06;  // m, side of a texture square
+constexpr double kInvTexel = 1.0 / kTexel;
+
+inline int fastFloor(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < i);
+}
+
+inline uint32_t hash3(int32_t a, int32_t b, uint32_t c) {
+  uint32_t h = static_cast<uint32_t>(a) * 0x8da6b343u ^ static_cast<uint32_t>(b) * 0xd8163841u ^ c * 0xcb1ab31fu;
+  h ^= h >> 15;
+  h *= 0x2c1b3c6du;
+  h ^= h >> 12;
+  h *= 0x297a2d39u;
+  h ^= h >> 15;
+  return h;
+}
+
+// Clips the 2D ray p + s d (s in [s0, s1]) to the raster rectangle; false if it misses.
+bool clipToRect(double px, double py, double dx, double dy, const Bounds& b, double* s0, double* s1) {
+  const double p[2] = {px, py}, d[2] = {dx, dy}, lo[2] = {b.min_x, b.min_y}, hi[2] = {b.max_x, b.max_y};
+  for (int k = 0; k < 2; ++k) {
+    if (std::fabs(d[k]) < 1e-12) {
+      if (p[k] < lo[k] || p[k] > hi[k]) return false;
+      continue;
+    }
+    double ta = (lo[k] - p[k]) / d[k], tb = (hi[k] - p[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    *s0 = std::max(*s0, ta);
+    *s1 = std::min(*s1, tb);
+  }
+  return *s0 <= *s1;
+}
+
+// Amanatides-Woo walk over the cells of a grid (cell size `cell`, nw x nh cells from (ox, oy))
+// crossed by p + s d, s in [s0, s1] (d unit). visit(cx, cy, s_enter, s_exit, face) gets grid
+// indices offset by (gx0, gy0) and returns false to stop; face is the axis of the boundary
+// crossed to enter (0 = x, 1 = y; first_face for the first cell). Returns false if stopped.
+template <class Visit>
+bool dda(double ox, double oy, double cell, int nw, int nh, int gx0, int gy0, double px, double py, double dx,
+         double dy, double s0, double s1, int first_face, Visit&& visit) {
+  if (!clipToRect(px, py, dx, dy, {ox, oy, ox + nw * cell, oy + nh * cell}, &s0, &s1)) return true;
+  const double gx = (px + s0 * dx - ox) / cell, gy = (py + s0 * dy - oy) / cell;
+  int cx = std::min(std::max(static_cast<int>(std::floor(gx)), 0), nw - 1);
+  int cy = std::min(std::max(static_cast<int>(std::floor(gy)), 0), nh - 1);
+  const int stx = dx > 0 ? 1 : -1, sty = dy > 0 ? 1 : -1;
+  const double adx = std::fabs(dx), ady = std::fabs(dy);
+  const double tdx = adx > 1e-12 ? cell / adx : kInf;
+  const double tdy = ady > 1e-12 ? cell / ady : kInf;
+  double tmx = adx > 1e-12 ? s0 + ((dx > 0 ? (cx + 1) - gx : gx - cx) * cell) / adx : kInf;
+  double tmy = ady > 1e-12 ? s0 + ((dy > 0 ? (cy + 1) - gy : gy - cy) * cell) / ady : kInf;
+  double s = s0;
+  int face = first_face;
+  while (s <= s1) {
+    const double next = std::min(tmx, tmy);
+    if (!visit(gx0 + cx, gy0 + cy, s, std::min(next, s1), face)) return false;
+    if (tmx < tmy) {
+      cx += stx;
+      s = tmx;
+      tmx += tdx;
+      face = 0;
+    } else {
+      cy += sty;
+      s = tmy;
+      tmy += tdy;
+      face = 1;
+    }
+    if (cx < 0 || cy < 0 || cx >= nw || cy >= nh) return true;
+  }
+  return true;
+}
+
+// Walks the raster cells crossed by p + s d (s in [s0, s1], d unit) in order, jumping over
+// free space with the distance field: from a cell whose centre is D cells from the nearest
+// solid cell, the ray can advance (D - 1.5) cells without touching a solid cell (the point is
+// within 0.71 cells of the centre, the solid within D - 0.71). visit(cx, cy, s_enter, s_exit,
+// face) returns false to stop; face is the axis crossed to enter (0 = x, 1 = y, -1 unknown).
+template <class Visit>
+void walkCells(const WorldGeometry& g, double px, double py, double dx, double dy, double s0, double s1, Visit&& visit) {
+  const double res = g.resolution(), ox = g.originX(), oy = g.originY();
+  const int nw = g.width(), nh = g.height();
+  if (!clipToRect(px, py, dx, dy, {ox, oy, ox + nw * res, oy + nh * res}, &s0, &s1)) return;
+  const int stx = dx > 0 ? 1 : -1, sty = dy > 0 ? 1 : -1;
+  const double adx = std::fabs(dx), ady = std::fabs(dy);
+  const double tdx = adx > 1e-12 ? res / adx : kInf;
+  const double tdy = ady > 1e-12 ? res / ady : kInf;
+  const double inv_res = 1.0 / res;
+  double s = s0;
+  int cx = 0, cy = 0, face = -1;
+  double tmx = kInf, tmy = kInf;
+  auto init = [&](double at) {
+    const double gx = (px + at * dx - ox) * inv_res, gy = (py + at * dy - oy) * inv_res;
+    cx = std::min(std::max(fastFloor(gx), 0), nw - 1);
+    cy = std::min(std::max(fastFloor(gy), 0), nh - 1);
+    tmx = adx > 1e-12 ? at + (dx > 0 ? (cx + 1) - gx : gx - cx) * tdx : kInf;
+    tmy = ady > 1e-12 ? at + (dy > 0 ? (cy + 1) - gy : gy - cy) * tdy : kInf;
+  };
+  init(s);
+  while (s <= s1) {
+    const float D = g.freeDistance(cx, cy);
+    if (D > 2.0f) {
+      s += (D - 1.5f) * res;
+      if (s > s1) return;
+      init(s);
+      face = -1;
+      continue;
+    }
+    const double next = std::min(tmx, tmy);
+    if (!visit(cx, cy, s, std::min(next, s1), face)) return;
+    if (tmx < tmy) {
+      cx += stx;
+      s = tmx;
+      tmx += tdx;
+      face = 0;
+    } else {
+      cy += sty;
+      s = tmy;
+      tmy += tdy;
+      face = 1;
+    }
+    if (cx < 0 || cy < 0 || cx >= nw || cy >= nh) return;
+  }
+}
+
+}  // namespace
+
+Eigen::Isometry3d CameraPose::toIsometry() const {
+  const double cy_ = std::cos(yaw), sy = std::sin(yaw), cp = std::cos(pitch), sp = std::sin(pitch);
+  const Eigen::Vector3d zc(cp * cy_, cp * sy, sp);
+  const Eigen::Vector3d xc(sy, -cy_, 0.0);
+  const Eigen::Vector3d yc = zc.cross(xc);
+  Eigen::Matrix3d R;
+  R.col(0) = xc;
+  R.col(1) = yc;
+  R.col(2) = zc;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+Renderer::Renderer(const WorldGeometry& geometry) : g_(geometry), box_stamp_(geometry.boxes().size(), 0) {}
+
+uint8_t Renderer::texture(double u, double v, double density, uint32_t surface, uint8_t base) {
+  if (density <= 0.0) return base;
+  const uint32_t h = hash3(fastFloor(u * kInvTexel), fastFloor(v * kInvTexel), surface);
+  if ((h & 0xffffu) >= static_cast<uint32_t>(density * 65536.0)) return base;
+  return static_cast<uint8_t>(20 + (h >> 16) % 215);
+}
+
+bool Renderer::boxSlab2D(uint32_t id, double px, double py, double dx, double dy, double* t0, double* t1,
+                         int* face) const {
+  const Box& b = g_.boxes()[id];
+  const double c = g_.boxCos(id), s = g_.boxSin(id);
+  const double rx = px - b.center[0], ry = py - b.center[1];
+  const double p[2] = {c * rx + s * ry, -s * rx + c * ry};
+  const double d[2] = {c * dx + s * dy, -s * dx + c * dy};
+  const double h[2] = {0.5 * b.size[0], 0.5 * b.size[1]};
+  double lo = -kInf, hi = kInf;
+  int f = 0;
+  for (int k = 0; k < 2; ++k) {
+    if (std::fabs(d[k]) < 1e-12) {
+      if (std::fabs(p[k]) > h[k]) return false;
+      continue;
+    }
+    double ta = (-h[k] - p[k]) / d[k], tb = (h[k] - p[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    if (ta > lo) {
+      lo = ta;
+      f = k;
+    }
+    hi = std::min(hi, tb);
+  }
+  if (lo > hi || hi < 0) return false;
+  *t0 = lo;
+  *t1 = hi;
+  *face = f;
+  return true;
+}
+
+void Renderer::collectIntervals(double px, double py, double dx, double dy, double s_max, double cz, double m_top,
+                                double m_bottom) {
+  intervals_.clear();
+  ++stamp_;
+  if (stamp_ == 0) {  // wrapped: reset the stamps
+    std::fill(box_stamp_.begin(), box_stamp_.end(), 0);
+    stamp_ = 1;
+  }
+  double block = kInf;  // s of an interval that hides every ray of the column
+  const double H = g_.wallHeight();
+  auto blocksAll = [&](double s, double zlo, double zhi) {
+    const double bottom = std::max(0.0, cz + m_bottom * s);
+    return zlo <= bottom && zhi >= cz + m_top * s;
+  };
+  walkCells(g_, px, py, dx, dy, 0.0, s_max, [&](int cx, int cy, double sa, double sb, int face) {
+    if (sa > block) return false;
+    if (g_.wallCell(cx, cy)) {
+      intervals_.push_back({sa, sb, 0.0, H, 0, face < 0 ? 0 : face, 0});
+      if (blocksAll(sa, 0.0, H)) block = std::min(block, sa);
+    }
+    for (const uint32_t* it = g_.cellBoxesBegin(cx, cy); it != g_.cellBoxesEnd(cx, cy); ++it) {
+      if (box_stamp_[*it] == stamp_) continue;
+      box_stamp_[*it] = stamp_;
+      const Box& b = g_.boxes()[*it];
+      double t0, t1;
+      int f;
+      if (!boxSlab2D(*it, px, py, dx, dy, &t0, &t1, &f) || t0 > s_max) continue;
+      t0 = std::max(t0, 0.0);
+      intervals_.push_back({t0, t1, b.zmin(), b.zmax(), 1, f, *it});
+      if (blocksAll(t0, b.zmin(), b.zmax())) block = std::min(block, t0);
+    }
+    return true;
+  });
+  std::sort(intervals_.begin(), intervals_.end(), [](const Interval& a, const Interval& b) { return a.s_in < b.s_in; });
+}
+
+uint8_t Renderer::shadeSide(const Interval& iv, double x, double y, double z) const {
+  if (iv.kind == 0) {
+    return texture(iv.face == 0 ? y : x, z, g_.wallTexture(), 1u + static_cast<uint32_t>(iv.face),
+                   iv.face == 0 ? 150 : 125);
+  }
+  const Box& b = g_.boxes()[iv.box];
+  const double c = g_.boxCos(iv.box), s = g_.boxSin(iv.box);
+  const double rx = x - b.center[0], ry = y - b.center[1];
+  const double lx = c * rx + s * ry, ly = -s * rx + c * ry;
+  return texture(iv.face == 0 ? ly : lx, z, b.texture, 16u + iv.box * 4u + static_cast<uint32_t>(iv.face),
+                 iv.face == 0 ? 145 : 120);
+}
+
+uint8_t Renderer::shadeHorizontal(int kind, uint32_t box, double x, double y, bool top) const {
+  if (kind == 0) return texture(x, y, g_.wallTexture(), 3u, 175);
+  if (kind == 2) return texture(x, y, g_.floorTexture(), 5u, 105);
+  const Box& b = g_.boxes()[box];
+  const double c = g_.boxCos(box), s = g_.boxSin(box);
+  const double rx = x - b.center[0], ry = y - b.center[1];
+  return texture(c * rx + s * ry, -s * rx + c * ry, b.texture, 16u + box * 4u + (top ? 2u : 3u), top ? 170 : 90);
+}
+
+void Renderer::render(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
+  out->world_T_camera = pose.toIsometry();
+  if (std::fabs(pose.pitch) < 1e-9) renderLevel(spec, pose, out);
+  else renderGeneric(spec, pose, out);
+}
+
+void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
+  const int W = spec.width, H = spec.height;
+  out->depth.create(H, W, CV_32FC1);
+  out->intensity.create(H, W, CV_8UC1);
+  const double fx = spec.fx(), fy = spec.fy(), ccx = spec.cx(), ccy = spec.cy();
+  const double fxw = std::cos(pose.yaw), fyw = std::sin(pose.yaw);  // forward
+  const double rxw = std::sin(pose.yaw), ryw = -std::cos(pose.yaw);  // right
+  const double cz = pose.z;
+  std::vector<double> yv(static_cast<std::size_t>(H));
+  for (int v = 0; v < H; ++v) yv[static_cast<std::size_t>(v)] = (v + 0.5 - ccy) / fy;
+  for (int u = 0; u < W; ++u) {
+    const double xu = (u + 0.5 - ccx) / fx;
+    const double hx = fxw + xu * rxw, hy = fyw + xu * ryw;
+    const double hn = std::sqrt(hx * hx + hy * hy);
+    const double ex = hx / hn, ey = hy / hn;
+    const double s_max = spec.max_range * hn;
+    const double m_top = -yv.front() / hn, m_bottom = -yv.back() / hn;
+    collectIntervals(pose.x, pose.y, ex, ey, s_max, cz, m_top, m_bottom);
+    for (int v = 0; v < H; ++v) {
+      const double m = -yv[static_cast<std::size_t>(v)] / hn;
+      const double s_floor = m < 0 ? -cz / m : kInf;
+      double s_hit = kInf;
+      uint8_t shade = 200;  // nothing within range: a bright, plain background
+      bool found = false;
+      for (const Interval& iv : intervals_) {
+        if (s_floor <= iv.s_in) break;
+        const double z_in = cz + m * iv.s_in;
+        if (z_in >= iv.zlo && z_in <= iv.zhi) {
+          s_hit = iv.s_in;
+          shade = shadeSide(iv, pose.x + ex * s_hit, pose.y + ey * s_hit, z_in);
+          found = true;
+          break;
+        }
+        if (z_in > iv.zhi && m < 0) {
+          const double st = (iv.zhi - cz) / m;
+          if (st <= iv.s_out) {
+            s_hit = st;
+            shade = shadeHorizontal(iv.kind, iv.box, pose.x + ex * st, pose.y + ey * st, true);
+            found = true;
+            break;
+          }
+        } else if (z_in < iv.zlo && m > 0) {
+          const double sb = (iv.zlo - cz) / m;
+          if (sb <= iv.s_out) {
+            s_hit = sb;
+            shade = shadeHorizontal(iv.kind, iv.box, pose.x + ex * sb, pose.y + ey * sb, false);
+            found = true;
+            break;
+          }
+        }
+      }
+      if (!found && s_floor <= s_max) {
+        s_hit = s_floor;
+        shade = shadeHorizontal(2, 0, pose.x + ex * s_floor, pose.y + ey * s_floor, true);
+      }
+      const double depth = s_hit / hn;
+      out->depth.at<float>(v, u) = (depth >= spec.min_range && depth <= spec.max_range) ? static_cast<float>(depth) : 0.0f;
+      out->intensity.at<uint8_t>(v, u) = shade;
+    }
+  }
+}
+
+void Renderer::renderGeneric(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
+  const int W = spec.width, H = spec.height;
+  out->depth.create(H, W, CV_32FC1);
+  out->intensity.create(H, W, CV_8UC1);
+  const Eigen::Matrix3d R = pose.toIsometry().linear();
+  const double fx = spec.fx(), fy = spec.fy(), ccx = spec.cx(), ccy = spec.cy();
+  const double cz = pose.z, Hw = g_.wallHeight(), top = g_.maxHeight();
+  for (int v = 0; v < H; ++v) {
+    const double yv = (v + 0.5 - ccy) / fy;
+    const Eigen::Vector3d row = R.col(1) * yv + R.col(2);
+    float* depth_row = out->depth.ptr<float>(v);
+    uint8_t* shade_row = out->intensity.ptr<uint8_t>(v);
+    for (int u = 0; u < W; ++u) {
+      const Eigen::Vector3d d = row + R.col(0) * ((u + 0.5 - ccx) / fx);
+      const double hn = std::sqrt(d.x() * d.x() + d.y() * d.y());
+      double t_hit = kInf;  // depth (d has unit z in the optical frame)
+      uint8_t shade = 200;
+      if (hn < 1e-9) {
+        // straight up or down: the column under (above) the camera
+        if (d.z() < 0) {
+          const double gxf = (pose.x - g_.originX()) / g_.resolution(), gyf = (pose.y - g_.originY()) / g_.resolution();
+          const int gx = static_cast<int>(std::floor(gxf)), gy = static_cast<int>(std::floor(gyf));
+          double ztop = 0.0;
+          int kind = 2;
+          uint32_t bid = 0;
+          if (g_.inRaster(gx, gy)) {
+            if (g_.wallCell(gx, gy) && Hw < cz) { ztop = Hw; kind = 0; }
+            for (const uint32_t* it = g_.cellBoxesBegin(gx, gy); it != g_.cellBoxesEnd(gx, gy); ++it) {
+              const Box& b = g_.boxes()[*it];
+              if (b.zmax() < cz && b.zmax() > ztop && b.containsXY(pose.x, pose.y)) { ztop = b.zmax(); kind = 1; bid = *it; }
+            }
+          }
+          t_hit = (ztop - cz) / d.z();
+          shade = shadeHorizontal(kind, bid, pose.x, pose.y, true);
+        }
+      } else {
+        const double ex = d.x() / hn, ey = d.y() / hn, m = d.z() / hn;
+        double s0 = 0.0;
+        bool skip = false;
+        if (cz > top) {
+          if (m >= 0) skip = true;
+          else s0 = (cz - top) / -m;
+        }
+        const double s_floor = m < 0 ? -cz / m : kInf;
+        const double s_end = std::min(spec.max_range * hn, s_floor);
+        double best = kInf;
+        if (!skip) {
+          ++stamp_;
+          if (stamp_ == 0) {
+            std::fill(box_stamp_.begin(), box_stamp_.end(), 0);
+            stamp_ = 1;
+          }
+          walkCells(g_, pose.x, pose.y, ex, ey, s0, s_end, [&](int cx, int cy, double sa, double sb, int face) {
+            if (best <= sa) return false;
+            if (g_.wallCell(cx, cy)) {
+              const double za = cz + m * sa;
+              if (za >= 0 && za <= Hw) {
+                best = sa;
+                Interval iv{sa, sb, 0, Hw, 0, face < 0 ? 0 : face, 0};
+                shade = shadeSide(iv, pose.x + ex * sa, pose.y + ey * sa, za);
+              } else if (za > Hw && m < 0) {
+                const double st = (Hw - cz) / m;
+                if (st <= sb && st < best) {
+                  best = st;
+                  shade = shadeHorizontal(0, 0, pose.x + ex * st, pose.y + ey * st, true);
+                }
+              }
+            }
+            for (const uint32_t* it = g_.cellBoxesBegin(cx, cy); it != g_.cellBoxesEnd(cx, cy); ++it) {
+              if (box_stamp_[*it] == stamp_) continue;
+              box_stamp_[*it] = stamp_;
+              const Box& b = g_.boxes()[*it];
+              double t0, t1;
+              int f;
+              if (!boxSlab2D(*it, pose.x, pose.y, ex, ey, &t0, &t1, &f)) continue;
+              t0 = std::max(t0, 0.0);
+              const double z0 = cz + m * t0;
+              double sh = kInf;
+              bool side = false, is_top = true;
+              if (z0 >= b.zmin() && z0 <= b.zmax()) { sh = t0; side = true; }
+              else if (z0 > b.zmax() && m < 0) { const double st = (b.zmax() - cz) / m; if (st <= t1) sh = st; }
+              else if (z0 < b.zmin() && m > 0) { const double st = (b.zmin() - cz) / m; if (st <= t1) { sh = st; is_top = false; } }
+              if (sh < best) {
+                best = sh;
+                if (side) {
+                  Interval iv{t0, t1, b.zmin(), b.zmax(), 1, f, *it};
+                  shade = shadeSide(iv, pose.x + ex * sh, pose.y + ey * sh, z0);
+                } else {
+                  shade = shadeHorizontal(1, *it, pose.x + ex * sh, pose.y + ey * sh, is_top);
+                }
+              }
+            }
+            return best > sb;
+          });
+        }
+        if (best == kInf && s_floor <= spec.max_range * hn) {
+          best = s_floor;
+          shade = shadeHorizontal(2, 0, pose.x + ex * s_floor, pose.y + ey * s_floor, true);
+        }
+        t_hit = best / hn;
+      }
+      depth_row[u] = (t_hit >= spec.min_range && t_hit <= spec.max_range) ? static_cast<float>(t_hit) : 0.0f;
+      shade_row[u] = shade;
+    }
+  }
+}
+
+void Renderer::scan(const LaserSpec& spec, double x, double y, double z, double yaw, LaserScanData* out) {
+  const double fov = spec.fov_deg * M_PI / 180.0;
+  const bool full = spec.fov_deg >= 359.999;
+  out->angle_min = full ? -M_PI : -0.5 * fov;
+  out->angle_increment = full ? fov / spec.beams : (spec.beams > 1 ? fov / (spec.beams - 1) : 0.0);
+  out->range_min = spec.min_range;
+  out->range_max = spec.max_range;
+  out->ranges.assign(static_cast<std::size_t>(spec.beams), std::numeric_limits<float>::infinity());
+  const double Hw = g_.wallHeight();
+  for (int i = 0; i < spec.beams; ++i) {
+    const double a = yaw + out->angle_min + i * out->angle_increment;
+    const double ex = std::cos(a), ey = std::sin(a);
+    double best = kInf;
+    ++stamp_;
+    if (stamp_ == 0) {
+      std::fill(box_stamp_.begin(), box_stamp_.end(), 0);
+      stamp_ = 1;
+    }
+    walkCells(g_, x, y, ex, ey, 0.0, spec.max_range, [&](int cx, int cy, double sa, double sb, int) {
+      if (best <= sa) return false;
+      if (z <= Hw && g_.wallCell(cx, cy)) best = std::min(best, sa);
+      for (const uint32_t* it = g_.cellBoxesBegin(cx, cy); it != g_.cellBoxesEnd(cx, cy); ++it) {
+        if (box_stamp_[*it] == stamp_) continue;
+        box_stamp_[*it] = stamp_;
+        const Box& b = g_.boxes()[*it];
+        if (z < b.zmin() || z > b.zmax()) continue;
+        double t0, t1;
+        int f;
+        if (boxSlab2D(*it, x, y, ex, ey, &t0, &t1, &f)) best = std::min(best, std::max(t0, 0.0));
+      }
+      return best > sb;
+    });
+    if (best >= spec.min_range && best <= spec.max_range) out->ranges[static_cast<std::size_t>(i)] = static_cast<float>(best);
+  }
+}
+
+}  // namespace sim
+}  // namespace acslam

@@ -1,0 +1,158 @@
+#include "acslam/sim/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace acslam {
+namespace sim {
+namespace {
+
+double wrap(double a) {
+  while (a > M_PI) a -= 2 * M_PI;
+  while (a < -M_PI) a += 2 * M_PI;
+  return a;
+}
+
+long periodSteps(double rate_hz, double step) { return std::max(1L, std::lround(1.0 / (rate_hz * step))); }
+
+}  // namespace
+
+Simulator::Simulator(const World& world, SimConfig config)
+    : world_(world), config_(config), robots_(world.spec.robots),
+      physics_(std::make_unique<Physics>(*world.geometry, world.spec.robots, config.step)),
+      renderer_(*world.geometry) {
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    std::seed_seq seq{static_cast<uint64_t>(config.seed), static_cast<uint64_t>(i), uint64_t{0xac51a}};
+    rng_.emplace_back(seq);
+    odom_.push_back({});
+    odom_dist_.push_back(0.0);
+    last_.push_back(physics_->state(i));
+    traj_.push_back({{0.0, last_.back().x, last_.back().y, last_.back().yaw}});
+    next_camera_.push_back(0);
+    next_scan_.push_back(0);
+  }
+}
+
+void Simulator::step() {
+  physics_->advance();
+  ++step_count_;
+  time_ = step_count_ * config_.step;
+  const OdometryNoise& noise = world_.spec.odometry_noise;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const BodyState s = physics_->state(i);
+    const BodyState& p = last_[i];
+    if (robots_[i].type == AgentType::Ground) {
+      // True increments in the robot frame of the previous step.
+      const double dx = s.x - p.x, dy = s.y - p.y;
+      const double d = dx * std::cos(p.yaw) + dy * std::sin(p.yaw);
+      const double dth = wrap(s.yaw - p.yaw);
+      std::normal_distribution<double> n01(0.0, 1.0);
+      const double dn = d + noise.per_m * std::sqrt(std::fabs(d)) * n01(rng_[i]);
+      const double thn = dth + noise.per_rad * std::sqrt(std::fabs(dth)) * n01(rng_[i]);
+      // The body moves along its heading at the start of the step (the velocity is set then),
+      // so integrate the translation with the previous heading, then the rotation.
+      Pose2D& o = odom_[i];
+      o.x += dn * std::cos(o.yaw);
+      o.y += dn * std::sin(o.yaw);
+      o.yaw = wrap(o.yaw + thn);
+      odom_dist_[i] += std::fabs(dn);
+    } else {
+      const Pose2D& spawn = robots_[i].pose;
+      const double c = std::cos(spawn.yaw), sn = std::sin(spawn.yaw);
+      odom_[i] = {c * (s.x - spawn.x) + sn * (s.y - spawn.y), -sn * (s.x - spawn.x) + c * (s.y - spawn.y),
+                  wrap(s.yaw - spawn.yaw)};
+      odom_dist_[i] += std::hypot(s.x - p.x, s.y - p.y);
+    }
+    last_[i] = s;
+    if (step_count_ % 10 == 0) traj_[i].push_back({time_, s.x, s.y, s.yaw});
+    if (camera_cb_ && step_count_ >= next_camera_[i]) {
+      next_camera_[i] = step_count_ + periodSteps(robots_[i].camera.rate_hz, config_.step);
+      renderCamera(i, &frame_);
+      camera_cb_(i, frame_);
+    }
+    if (scan_cb_ && robots_[i].laser.enabled && step_count_ >= next_scan_[i]) {
+      next_scan_[i] = step_count_ + periodSteps(robots_[i].laser.rate_hz, config_.step);
+      renderScan(i, &scan_);
+      scan_cb_(i, scan_);
+    }
+  }
+}
+
+void Simulator::runFor(double seconds) {
+  const long n = std::lround(seconds / config_.step);
+  for (long k = 0; k < n; ++k) step();
+}
+
+CameraPose Simulator::cameraPose(std::size_t i) const {
+  const BodyState s = physics_->state(i);
+  const RobotSpec& r = robots_.at(i);
+  CameraPose c;
+  c.x = s.x;
+  c.y = s.y;
+  c.z = r.type == AgentType::Ground ? r.camera.mount_height : s.z;
+  c.yaw = s.yaw;
+  c.pitch = r.camera.pitch_deg * M_PI / 180.0;
+  return c;
+}
+
+void Simulator::renderCamera(std::size_t i, CameraFrame* out) {
+  renderer_.render(robots_.at(i).camera, cameraPose(i), out);
+  out->stamp = time_;
+  ++frames_;
+}
+
+void Simulator::renderScan(std::size_t i, LaserScanData* out) {
+  const BodyState s = physics_->state(i);
+  const LaserSpec& l = robots_.at(i).laser;
+  renderer_.scan(l, s.x, s.y, l.height, s.yaw, out);
+  out->stamp = time_;
+  ++scans_;
+}
+
+std::vector<Point2D> lawnmower(const Bounds& b, double spacing, double margin) {
+  std::vector<Point2D> wp;
+  const double x0 = b.min_x + margin, x1 = b.max_x - margin, y0 = b.min_y + margin, y1 = b.max_y - margin;
+  if (x0 > x1 || y0 > y1 || spacing <= 0) return wp;
+  bool up = true;
+  for (double x = x0; x <= x1 + 1e-9; x += spacing) {
+    wp.push_back({x, up ? y0 : y1});
+    wp.push_back({x, up ? y1 : y0});
+    up = !up;
+  }
+  return wp;
+}
+
+void WanderController::update(const LaserScanData& scan, double t, double* v, double* w) {
+  // Closest return in the front sector (+-35 deg) and which side is more open.
+  double front = 1e9, left = 0, right = 0;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    const double r = std::isfinite(scan.ranges[i]) ? scan.ranges[i] : scan.range_max;
+    if (std::fabs(a) < 0.61) front = std::min(front, r);
+    if (a > 0.3 && a < 1.6) left += r;
+    if (a < -0.3 && a > -1.6) right += r;
+  }
+  if (t < turn_until_) {
+    *v = 0.0;
+    *w = turn_dir_ * 1.2;
+    return;
+  }
+  if (front < 0.55) {
+    std::uniform_real_distribution<double> u(0.6, 2.0);
+    turn_dir_ = left >= right ? 1.0 : -1.0;
+    turn_until_ = t + u(rng_);
+    *v = 0.0;
+    *w = turn_dir_ * 1.2;
+    return;
+  }
+  if (t >= next_change_) {
+    std::uniform_real_distribution<double> u(-0.5, 0.5), dt(2.0, 6.0);
+    bias_ = u(rng_);
+    next_change_ = t + dt(rng_);
+  }
+  *v = front < 1.0 ? 0.25 : 0.45;
+  *w = bias_;
+}
+
+}  // namespace sim
+}  // namespace acslam

@@ -1,0 +1,132 @@
+// sim_ode sensors: depth of a wall at a known distance, a box corner where the pinhole model
+// puts it, the down-looking UAV camera, the laser, and ORB keypoints on textured and plain walls.
+#include <cmath>
+
+#include "acslam/sim/simulator.h"
+#include "acslam/sim/visualize.h"
+#include "sim_helpers.h"
+
+using namespace acslam;
+using namespace acslam::sim;
+using namespace acslam_test;
+
+TEST(Camera, DepthOfAWallAtAKnownDistance) {
+  const auto w = worldFrom("name: room\n" + roomWalls() + "robots: [{name: r, pose: [1.5, 2.5, 0.0]}]\n");
+  Renderer r(*w->geometry);
+  CameraSpec spec;
+  CameraFrame f;
+  r.render(spec, {1.5, 2.5, 0.3, 0.0, 0.0}, &f);
+  ASSERT_EQ(f.depth.cols, 160);
+  ASSERT_EQ(f.depth.rows, 120);
+  // The east wall's inner face is at x = 5.9: depth (along the optical axis) 4.4 m in every
+  // pixel that sees it, whatever the row and column.
+  int wall_px = 0;
+  for (int v = 0; v < 120; ++v)
+    for (int u = 0; u < 160; ++u) {
+      const float d = f.depth.at<float>(v, u);
+      if (std::fabs(d - 4.4f) < 1e-4f) ++wall_px;
+    }
+  EXPECT_GT(wall_px, 160 * 40);
+  EXPECT_NEAR(f.depth.at<float>(60, 80), 4.4, 1e-4);
+  // bottom rows see the floor: depth = h / tan(angle below the axis)
+  const double yv = (119 + 0.5 - 60) / spec.fy();
+  EXPECT_NEAR(f.depth.at<float>(119, 80), 0.3 / yv, 1e-4);
+  // a wall closer than min_range gives no depth
+  r.render(spec, {5.7, 2.5, 0.3, 0.0, 0.0}, &f);
+  EXPECT_EQ(f.depth.at<float>(60, 80), 0.0f);
+}
+
+TEST(Camera, BoxCornerLandsWherePinholeModelPredicts) {
+  // A 1 m cube whose front face is the plane x = 2.5, left edge y = 1.0, top z = 1.0;
+  // camera at the origin, 0.3 m high, looking along +x.
+  const auto w = worldFrom(
+      "name: box\nboxes: [{name: cube, center: [3.0, 0.5, 0.5], size: [1.0, 1.0, 1.0]}]\n"
+      "robots: [{name: r, pose: [0.0, -1.0, 0.0]}]\n");
+  Renderer r(*w->geometry);
+  CameraSpec spec;
+  CameraFrame f;
+  r.render(spec, {0.0, 0.0, 0.3, 0.0, 0.0}, &f);
+  // corner (2.5, 1.0, 1.0): x_c = -1.0, y_c = -0.7, z_c = 2.5
+  const double u = spec.cx() + spec.fx() * (-1.0 / 2.5), v = spec.cy() + spec.fy() * (-0.7 / 2.5);
+  const int ui = static_cast<int>(std::floor(u - 0.5)) + 1;  // first pixel centre right of the edge
+  const int vi = static_cast<int>(std::floor(v - 0.5)) + 1;  // first pixel centre below the edge
+  ASSERT_GT(ui, 1);
+  ASSERT_GT(vi, 1);
+  EXPECT_NEAR(f.depth.at<float>(vi, ui), 2.5, 1e-4) << "inside the corner";
+  EXPECT_NE(f.depth.at<float>(vi, ui - 1), 2.5f) << "left of the left edge";
+  EXPECT_NE(f.depth.at<float>(vi - 1, ui), 2.5f) << "above the top edge";
+  // a pixel well inside the face
+  EXPECT_NEAR(f.depth.at<float>(40, 40), 2.5, 1e-4);
+}
+
+TEST(Camera, DownLookingUavCameraSeesTopsAndFloor) {
+  const auto w = worldFrom(
+      "name: box\nboxes: [{name: crate, center: [0.0, 0.0, 0.5], size: [1.0, 1.0, 1.0]}]\n"
+      "robots: [{name: r, pose: [3.0, 3.0, 0.0]}, {name: u, type: uav, pose: [0.0, 0.0, 0.0], altitude: 4.0}]\n");
+  Renderer r(*w->geometry);
+  CameraSpec spec = w->spec.robots[1].camera;
+  EXPECT_DOUBLE_EQ(spec.pitch_deg, -90.0);
+  CameraFrame f;
+  r.render(spec, {0.0, 0.0, 4.0, 0.0, -M_PI / 2}, &f);
+  EXPECT_NEAR(f.depth.at<float>(60, 80), 3.0, 1e-3);   // top of the crate
+  EXPECT_NEAR(f.depth.at<float>(60, 159), 4.0, 1e-3);  // floor beside it: depth = altitude (pinhole depth)
+  // the same camera at a slight tilt (generic path) agrees at the centre
+  r.render(spec, {0.0, 0.0, 4.0, 0.0, -M_PI / 2 + 1e-3}, &f);
+  EXPECT_NEAR(f.depth.at<float>(60, 80), 3.0, 1e-2);
+}
+
+TEST(Laser, RangesToWalls) {
+  const auto w = worldFrom("name: room\n" + roomWalls() + "robots: [{name: r, pose: [1.5, 2.5, 0.0]}]\n");
+  Renderer r(*w->geometry);
+  LaserSpec spec;
+  spec.beams = 360;
+  LaserScanData s;
+  r.scan(spec, 1.5, 2.5, 0.15, 0.0, &s);
+  ASSERT_EQ(s.ranges.size(), 360u);
+  // beam i points at angle_min + i * increment: find 0 and +90 degrees
+  const auto at = [&](double a) { return s.ranges[static_cast<std::size_t>(std::lround((a - s.angle_min) / s.angle_increment))]; };
+  EXPECT_NEAR(at(0.0), 4.4, 1e-4);
+  EXPECT_NEAR(at(M_PI / 2), 2.4, 1e-4);
+  EXPECT_NEAR(at(-M_PI / 2), 2.4, 1e-4);
+  spec.max_range = 2.0;
+  r.scan(spec, 1.5, 2.5, 0.15, 0.0, &s);
+  EXPECT_TRUE(std::isinf(at(0.0)));
+}
+
+TEST(Camera, OrbFindsManyKeypointsOnTexturedAndFewOnPlainWalls) {
+  // bare_wall_room: robot_0 at (2.5, 2.0) faces the plain east wall (inner face x = 4.9); the
+  // west wall behind it (inner face x = 0.1) is textured. Count the keypoints that lie on the
+  // facing wall (depth equal to its distance), so that the weakly textured floor does not count.
+  const auto w = openWorld(sourceDir() + "/worlds/bare_wall_room.yaml");
+  Renderer r(*w->geometry);
+  const CameraSpec spec = w->spec.robots[0].camera;
+  auto onWall = [&](double x, double yaw, double wall_dist) {
+    CameraFrame f;
+    r.render(spec, {x, 2.0, 0.3, yaw, 0.0}, &f);
+    int n = 0;
+    for (const auto& k : detectOrb(f.intensity)) {
+      const float d = f.depth.at<float>(static_cast<int>(k.pt.y), static_cast<int>(k.pt.x));
+      n += std::fabs(d - wall_dist) < 0.02;
+    }
+    return n;
+  };
+  const int plain = onWall(3.4, 0.0, 1.5);         // 1.5 m from the bare wall
+  const int textured = onWall(1.6, M_PI, 1.5);     // 1.5 m from the textured west wall
+  EXPECT_LE(plain, 5);
+  EXPECT_GE(textured, 100);
+  RecordProperty("orb_plain_wall", plain);
+  RecordProperty("orb_textured_wall", textured);
+}
+
+TEST(Camera, TextureIsDeterministicAndDensityControlsIt) {
+  int spots_dense = 0, spots_sparse = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const double u = i * 0.061, v = 0.3 + (i % 7) * 0.05;
+    EXPECT_EQ(Renderer::texture(u, v, 0.5, 1, 128), Renderer::texture(u, v, 0.5, 1, 128));
+    spots_dense += Renderer::texture(u, v, 0.9, 1, 128) != 128;
+    spots_sparse += Renderer::texture(u, v, 0.1, 1, 128) != 128;
+    EXPECT_EQ(Renderer::texture(u, v, 0.0, 1, 128), 128);
+  }
+  EXPECT_GT(spots_dense, 800);
+  EXPECT_LT(spots_sparse, 150);
+}

@@ -1,0 +1,296 @@
+// acslam_sim: world-info, the simulator demo and the simulator benchmark (plain C++, no ROS).
+// Bad input is one line on stderr and exit code 2.
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "acslam/errors.h"
+#include "acslam/sim/simulator.h"
+#include "acslam/sim/visualize.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using acslam::sim::AgentType;
+
+struct UsageError : acslam::Error {
+  using acslam::Error::Error;
+};
+
+double toDouble(const std::string& flag, const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v)) throw UsageError(flag + ": '" + s + "' is not a number");
+  return v;
+}
+
+void makeDirs(const std::string& dir) {
+  std::string cur;
+  std::stringstream ss(dir);
+  std::string part;
+  if (!dir.empty() && dir[0] == '/') cur = "/";
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    cur += part + "/";
+    if (mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST)
+      throw acslam::Error("--out: cannot create directory '" + cur + "': " + std::strerror(errno));
+  }
+}
+
+double peakRssMb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss / 1024.0;
+}
+
+std::string jsonEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+int cmdWorldInfo(const std::vector<std::string>& args) {
+  if (args.size() != 1) throw UsageError("usage: world-info WORLD.yaml");
+  const auto t0 = Clock::now();
+  auto w = acslam::sim::openWorld(args[0]);
+  const auto b = w->geometry->bounds();
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(3);
+  o << "{\"name\": \"" << jsonEscape(w->spec.name) << "\", \"file\": \"" << jsonEscape(args[0]) << "\", \"free_area_m2\": "
+    << w->free_area_m2 << ", \"bounds\": [" << b.min_x << ", " << b.min_y << ", " << b.max_x << ", " << b.max_y
+    << "], \"resolution\": " << w->geometry->resolution() << ", \"wall_height\": " << w->spec.wall_height
+    << ", \"max_height\": " << w->geometry->maxHeight() << ", \"boxes\": " << w->spec.boxes.size()
+    << ", \"plain_boxes\": ";
+  int plain = 0;
+  for (const auto& bx : w->spec.boxes) plain += bx.texture <= 0.0;
+  o << plain << ", \"robots\": [";
+  for (std::size_t i = 0; i < w->spec.robots.size(); ++i) {
+    const auto& r = w->spec.robots[i];
+    o << (i ? ", " : "") << "{\"name\": \"" << jsonEscape(r.name) << "\", \"type\": \""
+      << (r.type == AgentType::Ground ? "ground" : "uav") << "\", \"pose\": [" << r.pose.x << ", " << r.pose.y << ", "
+      << r.pose.yaw << "]";
+    if (r.type == AgentType::Uav) o << ", \"altitude\": " << r.altitude;
+    o << "}";
+  }
+  o << "], \"load_ms\": " << std::chrono::duration<double, std::milli>(Clock::now() - t0).count() << "}";
+  std::cout << o.str() << std::endl;
+  return 0;
+}
+
+struct RunOptions {
+  std::string world, out = "results/sim";
+  double duration = 60;
+  uint64_t seed = 1;
+  double lawnmower_spacing = 2.0, uav_speed = 1.0;
+};
+
+RunOptions parseRun(const std::vector<std::string>& args, bool need_out) {
+  RunOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+    const std::string& v = args[++i];
+    if (a == "--world") o.world = v;
+    else if (a == "--out" && need_out) o.out = v;
+    else if (a == "--duration") o.duration = toDouble(a, v);
+    else if (a == "--seed") {
+      const double s = toDouble(a, v);
+      if (s < 0 || s != std::floor(s)) throw UsageError("--seed '" + v + "' must be a non-negative integer");
+      o.seed = static_cast<uint64_t>(s);
+    } else if (a == "--spacing") o.lawnmower_spacing = toDouble(a, v);
+    else throw UsageError("unknown option '" + a + "'");
+  }
+  if (o.world.empty()) throw UsageError("--world WORLD.yaml is required");
+  if (!(o.duration > 0)) throw UsageError("--duration must be > 0");
+  if (!(o.lawnmower_spacing > 0)) throw UsageError("--spacing must be > 0");
+  return o;
+}
+
+// Drives every agent: ground robots wander on their laser, UAVs fly a lawnmower pattern.
+class ScriptedDriver {
+ public:
+  ScriptedDriver(acslam::sim::Simulator& sim, const RunOptions& o) : sim_(sim) {
+    for (std::size_t i = 0; i < sim.agents(); ++i) {
+      wander_.emplace_back(o.seed * 7919 + i);
+      if (sim.robot(i).type == AgentType::Uav)
+        pattern_.push_back(acslam::sim::lawnmower(sim.world().geometry->contentBounds(), o.lawnmower_spacing, 0.5));
+      else
+        pattern_.push_back({});
+      next_wp_.push_back(0);
+    }
+    sim.onScan([this](std::size_t i, const acslam::sim::LaserScanData& scan) {
+      double v = 0, w = 0;
+      wander_[i].update(scan, sim_.time(), &v, &w);
+      sim_.setCommand(i, v, w);
+    });
+  }
+  void update(double uav_speed) {
+    for (std::size_t i = 0; i < sim_.agents(); ++i) {
+      if (sim_.robot(i).type != AgentType::Uav || pattern_[i].empty()) continue;
+      if (sim_.waypointReached(i)) {
+        const auto& p = pattern_[i][next_wp_[i] % pattern_[i].size()];
+        sim_.setWaypoint(i, p.x, p.y, uav_speed);
+        ++next_wp_[i];
+      }
+    }
+  }
+
+ private:
+  acslam::sim::Simulator& sim_;
+  std::vector<acslam::sim::WanderController> wander_;
+  std::vector<std::vector<acslam::Point2D>> pattern_;
+  std::vector<std::size_t> next_wp_;
+};
+
+int cmdRun(const std::vector<std::string>& args) {
+  const RunOptions o = parseRun(args, true);
+  auto world = acslam::sim::openWorld(o.world);
+  makeDirs(o.out);
+  acslam::sim::Simulator sim(*world, {0.01, o.seed});
+  ScriptedDriver driver(sim, o);
+  std::cout << "world " << world->spec.name << ": free area " << std::fixed << std::setprecision(1) << world->free_area_m2
+            << " m2, " << sim.agents() << " agents, " << o.duration << " s simulated, seed " << o.seed << std::endl;
+  const auto t0 = Clock::now();
+  const long steps = std::lround(o.duration / sim.stepSize());
+  for (long k = 1; k <= steps; ++k) {
+    driver.update(o.uav_speed);
+    sim.step();
+    if (k % std::max(1L, steps / 10) == 0)
+      std::cout << "  t = " << std::setprecision(0) << sim.time() << " s (" << 100 * k / steps << " %)" << std::endl;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::vector<std::vector<acslam::sim::TrajectoryPoint>> traj;
+  std::vector<std::string> names;
+  std::ofstream csv(o.out + "/trajectories.csv");
+  csv << "agent,t,x,y,yaw\n" << std::setprecision(3);
+  for (std::size_t i = 0; i < sim.agents(); ++i) {
+    traj.push_back(sim.trajectory(i));
+    names.push_back(sim.robot(i).name);
+    for (const auto& p : sim.trajectory(i)) csv << sim.robot(i).name << "," << p.t << "," << p.x << "," << p.y << "," << p.yaw << "\n";
+  }
+  cv::imwrite(o.out + "/top_view.png", acslam::sim::renderTopView(*world, traj, names));
+  std::cout << std::setprecision(2);
+  for (std::size_t i = 0; i < sim.agents(); ++i) {
+    acslam::sim::CameraFrame f;
+    sim.renderCamera(i, &f);
+    const auto kp = acslam::sim::detectOrb(f.intensity);
+    cv::Mat gray_bgr, with_kp;
+    cv::cvtColor(f.intensity, gray_bgr, cv::COLOR_GRAY2BGR);
+    cv::drawKeypoints(gray_bgr, kp, with_kp, cv::Scalar(0, 255, 0));
+    cv::Mat big_kp, big_depth;
+    cv::resize(with_kp, big_kp, cv::Size(), 3, 3, cv::INTER_NEAREST);
+    cv::resize(acslam::sim::colorizeDepth(f.depth, sim.robot(i).camera.max_range), big_depth, cv::Size(), 3, 3,
+               cv::INTER_NEAREST);
+    cv::imwrite(o.out + "/" + sim.robot(i).name + "_intensity.png", big_kp);
+    cv::imwrite(o.out + "/" + sim.robot(i).name + "_depth.png", big_depth);
+    const auto s = sim.truth(i);
+    const auto od = sim.odometry(i);
+    std::cout << "  " << sim.robot(i).name << ": at (" << s.x << ", " << s.y << "), odometry travelled "
+              << sim.odometryDistance(i) << " m, " << kp.size() << " ORB keypoints in the last frame" << std::endl;
+    (void)od;
+  }
+  std::cout << "simulated " << o.duration << " s in " << std::setprecision(3) << wall << " s wall (rtf "
+            << std::setprecision(0) << o.duration / wall << "), wrote " << o.out << "/top_view.png, per-agent *_depth.png "
+            << "and *_intensity.png, trajectories.csv" << std::endl;
+  return 0;
+}
+
+int cmdBench(const std::vector<std::string>& args) {
+  const RunOptions o = parseRun(args, false);
+  auto world = acslam::sim::openWorld(o.world);
+  acslam::sim::Simulator sim(*world, {0.01, o.seed});
+  ScriptedDriver driver(sim, o);
+  // Time the three parts separately: physics, cameras, lasers.
+  double cam_s = 0;
+  std::size_t frames = 0;
+  long valid_px = 0;
+  sim.onCamera([&](std::size_t, const acslam::sim::CameraFrame& f) {
+    ++frames;
+    valid_px += cv::countNonZero(f.depth);
+  });
+  // Camera time is measured by re-timing one render per frame in the callback-free path:
+  // the simulator renders inside step(), so measure step() with and without sensors instead.
+  const auto t0 = Clock::now();
+  const long steps = std::lround(o.duration / sim.stepSize());
+  for (long k = 1; k <= steps; ++k) {
+    driver.update(o.uav_speed);
+    sim.step();
+    if (k % std::max(1L, steps / 10) == 0)
+      std::cerr << "  bench: t = " << std::fixed << std::setprecision(0) << sim.time() << " s of " << o.duration << std::endl;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  // Sensor cost in isolation: render the same number of frames and scans from the final poses.
+  const auto t1 = Clock::now();
+  acslam::sim::CameraFrame f;
+  const int probe = 300;
+  for (int k = 0; k < probe; ++k) sim.renderCamera(static_cast<std::size_t>(k) % sim.agents(), &f);
+  cam_s = std::chrono::duration<double>(Clock::now() - t1).count() / probe;
+  const auto t2 = Clock::now();
+  acslam::sim::LaserScanData sc;
+  std::size_t laser_agents = 0;
+  for (std::size_t i = 0; i < sim.agents(); ++i) laser_agents += sim.robot(i).laser.enabled;
+  for (int k = 0; k < probe; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k) % sim.agents();
+    if (sim.robot(i).laser.enabled) sim.renderScan(i, &sc);
+  }
+  const double scan_s = laser_agents ? std::chrono::duration<double>(Clock::now() - t2).count() / probe : 0.0;
+  const double rtf = o.duration / wall;
+  std::cout << std::fixed << std::setprecision(3);
+  std::cout << "world " << world->spec.name << ", " << sim.agents() << " agents, " << o.duration << " s simulated at "
+            << sim.stepSize() * 1000 << " ms steps\n";
+  std::cout << "wall " << wall << " s, real-time factor " << std::setprecision(1) << rtf << "\n";
+  std::cout << "camera frames " << frames << " (" << sim.robot(0).camera.width << "x" << sim.robot(0).camera.height
+            << "), mean " << std::setprecision(3) << cam_s * 1000 << " ms per frame; scans " << sim.scansRendered()
+            << ", mean " << scan_s * 1000 << " ms per scan\n";
+  std::cout << "valid depth pixels per frame " << (frames ? valid_px / static_cast<long>(frames) : 0) << "\n";
+  std::cout << "peak RSS " << std::setprecision(1) << peakRssMb() << " MB\n";
+  std::cout << std::setprecision(4) << "BENCH {\"bench\": \"sim\", \"world\": \"" << jsonEscape(world->spec.name)
+            << "\", \"sim_s\": " << o.duration << ", \"wall_s\": " << wall << ", \"rtf\": " << rtf
+            << ", \"frames\": " << frames << ", \"camera_ms\": " << cam_s * 1000 << ", \"scan_ms\": " << scan_s * 1000
+            << ", \"peak_rss_mb\": " << peakRssMb() << "}" << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const std::string cmd = args.empty() ? "" : args[0];
+  if (!args.empty()) args.erase(args.begin());
+  try {
+    if (cmd == "world-info") return cmdWorldInfo(args);
+    if (cmd == "run") return cmdRun(args);
+    if (cmd == "bench") return cmdBench(args);
+    std::cerr << "usage: acslam_sim world-info WORLD.yaml | run --world W [--duration S] [--seed N] [--out DIR] | "
+                 "bench --world W [--duration S] [--seed N]\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "acslam sim: error: " << e.what() << "\n";
+    return 2;
+  } catch (const acslam::WorldError& e) {
+    std::cerr << "acslam sim: world error: " << e.what() << "\n";
+    return 2;
+  } catch (const acslam::MapError& e) {
+    std::cerr << "acslam sim: map error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "acslam sim: error: " << e.what() << "\n";
+    return 1;
+  }
+}
