@@ -216,54 +216,47 @@ int cmdBench(const std::vector<std::string>& args) {
   auto world = acslam::sim::openWorld(o.world);
   acslam::sim::Simulator sim(*world, {0.01, o.seed});
   ScriptedDriver driver(sim, o);
-  // Time the three parts separately: physics, cameras, lasers.
-  double cam_s = 0;
   std::size_t frames = 0;
   long valid_px = 0;
   sim.onCamera([&](std::size_t, const acslam::sim::CameraFrame& f) {
     ++frames;
     valid_px += cv::countNonZero(f.depth);
   });
-  // Camera time is measured by re-timing one render per frame in the callback-free path:
-  // the simulator renders inside step(), so measure step() with and without sensors instead.
+  std::cerr << "bench sim: " << world->spec.name << ", " << sim.agents() << " agents, " << o.duration
+            << " s simulated" << std::endl;
   const auto t0 = Clock::now();
   const long steps = std::lround(o.duration / sim.stepSize());
   for (long k = 1; k <= steps; ++k) {
     driver.update(o.uav_speed);
     sim.step();
     if (k % std::max(1L, steps / 10) == 0)
-      std::cerr << "  bench: t = " << std::fixed << std::setprecision(0) << sim.time() << " s of " << o.duration << std::endl;
+      std::cerr << "  t = " << std::fixed << std::setprecision(0) << sim.time() << " s of " << o.duration << " ("
+                << std::setprecision(1)
+                << std::chrono::duration<double>(Clock::now() - t0).count() << " s wall)" << std::endl;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  // Sensor cost in isolation: render the same number of frames and scans from the final poses.
-  const auto t1 = Clock::now();
-  acslam::sim::CameraFrame f;
-  const int probe = 300;
-  for (int k = 0; k < probe; ++k) sim.renderCamera(static_cast<std::size_t>(k) % sim.agents(), &f);
-  cam_s = std::chrono::duration<double>(Clock::now() - t1).count() / probe;
-  const auto t2 = Clock::now();
-  acslam::sim::LaserScanData sc;
-  std::size_t laser_agents = 0;
-  for (std::size_t i = 0; i < sim.agents(); ++i) laser_agents += sim.robot(i).laser.enabled;
-  for (int k = 0; k < probe; ++k) {
-    const std::size_t i = static_cast<std::size_t>(k) % sim.agents();
-    if (sim.robot(i).laser.enabled) sim.renderScan(i, &sc);
-  }
-  const double scan_s = laser_agents ? std::chrono::duration<double>(Clock::now() - t2).count() / probe : 0.0;
+  const double cam = sim.cameraSeconds(), scan = sim.scanSeconds();
+  const double physics = wall - cam - scan;  // physics, odometry, controllers and bookkeeping
   const double rtf = o.duration / wall;
+  const double cam_ms = frames ? 1000.0 * cam / frames : 0.0;
+  const double scan_ms = sim.scansRendered() ? 1000.0 * scan / sim.scansRendered() : 0.0;
   std::cout << std::fixed << std::setprecision(3);
-  std::cout << "world " << world->spec.name << ", " << sim.agents() << " agents, " << o.duration << " s simulated at "
-            << sim.stepSize() * 1000 << " ms steps\n";
-  std::cout << "wall " << wall << " s, real-time factor " << std::setprecision(1) << rtf << "\n";
+  std::cout << "world " << world->spec.name << ", " << sim.agents() << " agents, " << o.duration << " s simulated in "
+            << sim.stepSize() * 1000 << " ms steps, seed " << o.seed << "\n";
+  std::cout << "wall " << wall << " s: cameras " << cam << " s, lasers " << scan << " s, physics and the rest "
+            << physics << " s\n";
+  std::cout << "real-time factor " << std::setprecision(1) << rtf << " (physics alone " << o.duration / physics
+            << ")\n" << std::setprecision(3);
   std::cout << "camera frames " << frames << " (" << sim.robot(0).camera.width << "x" << sim.robot(0).camera.height
-            << "), mean " << std::setprecision(3) << cam_s * 1000 << " ms per frame; scans " << sim.scansRendered()
-            << ", mean " << scan_s * 1000 << " ms per scan\n";
+            << " at " << sim.robot(0).camera.rate_hz << " Hz), " << cam_ms << " ms per frame; scans "
+            << sim.scansRendered() << ", " << scan_ms << " ms per scan\n";
   std::cout << "valid depth pixels per frame " << (frames ? valid_px / static_cast<long>(frames) : 0) << "\n";
   std::cout << "peak RSS " << std::setprecision(1) << peakRssMb() << " MB\n";
   std::cout << std::setprecision(4) << "BENCH {\"bench\": \"sim\", \"world\": \"" << jsonEscape(world->spec.name)
-            << "\", \"sim_s\": " << o.duration << ", \"wall_s\": " << wall << ", \"rtf\": " << rtf
-            << ", \"frames\": " << frames << ", \"camera_ms\": " << cam_s * 1000 << ", \"scan_ms\": " << scan_s * 1000
-            << ", \"peak_rss_mb\": " << peakRssMb() << "}" << std::endl;
+            << "\", \"agents\": " << sim.agents() << ", \"sim_s\": " << o.duration << ", \"wall_s\": " << wall
+            << ", \"rtf\": " << rtf << ", \"physics_rtf\": " << o.duration / physics << ", \"frames\": " << frames
+            << ", \"camera_ms\": " << cam_ms << ", \"scan_ms\": " << scan_ms << ", \"peak_rss_mb\": " << peakRssMb()
+            << "}" << std::endl;
   return 0;
 }
 

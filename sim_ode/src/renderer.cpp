@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <climits>
 #include <limits>
 
 namespace acslam {
@@ -150,13 +151,48 @@ Eigen::Isometry3d CameraPose::toIsometry() const {
   return T;
 }
 
-Renderer::Renderer(const WorldGeometry& geometry) : g_(geometry), box_stamp_(geometry.boxes().size(), 0) {}
+
+namespace {
+// The procedural texture, inlined in the hot loops; a one-entry cache per call site skips
+// the hash when consecutive pixels fall in the same texel (the usual case up close).
+
+
+inline uint8_t textureAt(double u, double v, double density, uint32_t surface, uint8_t base, Renderer::TexelCache* cache) {
+  if (density <= 0.0) return base;
+  const int32_t i = fastFloor(u * kInvTexel), j = fastFloor(v * kInvTexel);
+  if (cache && cache->i == i && cache->j == j && cache->surface == surface) return cache->value;
+  const uint32_t h = hash3(i, j, surface);
+  const uint8_t value = (h & 0xffffu) >= static_cast<uint32_t>(density * 65536.0)
+                            ? base
+                            : static_cast<uint8_t>(20 + (((h >> 16) * 215u) >> 16));  // 20..234, no division
+  if (cache) *cache = {i, j, surface, value};
+  return value;
+}
+
+}  // namespace
 
 uint8_t Renderer::texture(double u, double v, double density, uint32_t surface, uint8_t base) {
-  if (density <= 0.0) return base;
-  const uint32_t h = hash3(fastFloor(u * kInvTexel), fastFloor(v * kInvTexel), surface);
-  if ((h & 0xffffu) >= static_cast<uint32_t>(density * 65536.0)) return base;
-  return static_cast<uint8_t>(20 + (h >> 16) % 215);
+  return textureAt(u, v, density, surface, base, nullptr);
+}
+
+Renderer::Renderer(const WorldGeometry& geometry) : g_(geometry), box_stamp_(geometry.boxes().size(), 0) {
+  // The floor's texels over the raster, precomputed: the floor fills much of every image.
+  const Bounds b = g_.bounds();
+  floor_i0_ = fastFloor(b.min_x * kInvTexel);
+  floor_j0_ = fastFloor(b.min_y * kInvTexel);
+  floor_nx_ = fastFloor(b.max_x * kInvTexel) - floor_i0_ + 1;
+  floor_ny_ = fastFloor(b.max_y * kInvTexel) - floor_j0_ + 1;
+  floor_tex_.resize(static_cast<std::size_t>(floor_nx_) * floor_ny_);
+  for (int j = 0; j < floor_ny_; ++j)
+    for (int i = 0; i < floor_nx_; ++i)
+      floor_tex_[static_cast<std::size_t>(j) * floor_nx_ + i] =
+          textureAt((floor_i0_ + i + 0.5) * kTexel, (floor_j0_ + j + 0.5) * kTexel, g_.floorTexture(), 5u, 105, nullptr);
+}
+
+inline uint8_t Renderer::floorShade(double x, double y) const {
+  const int i = fastFloor(x * kInvTexel) - floor_i0_, j = fastFloor(y * kInvTexel) - floor_j0_;
+  if (i >= 0 && j >= 0 && i < floor_nx_ && j < floor_ny_) return floor_tex_[static_cast<std::size_t>(j) * floor_nx_ + i];
+  return textureAt(x, y, g_.floorTexture(), 5u, 105, nullptr);
 }
 
 bool Renderer::boxSlab2D(uint32_t id, double px, double py, double dx, double dy, double* t0, double* t1,
@@ -225,32 +261,186 @@ void Renderer::collectIntervals(double px, double py, double dx, double dy, doub
   std::sort(intervals_.begin(), intervals_.end(), [](const Interval& a, const Interval& b) { return a.s_in < b.s_in; });
 }
 
-uint8_t Renderer::shadeSide(const Interval& iv, double x, double y, double z) const {
+inline uint8_t Renderer::shadeSide(const Interval& iv, double x, double y, double z) const {
   if (iv.kind == 0) {
-    return texture(iv.face == 0 ? y : x, z, g_.wallTexture(), 1u + static_cast<uint32_t>(iv.face),
-                   iv.face == 0 ? 150 : 125);
+    return textureAt(iv.face == 0 ? y : x, z, g_.wallTexture(), 1u + static_cast<uint32_t>(iv.face),
+                     iv.face == 0 ? 150 : 125, cache());
   }
   const Box& b = g_.boxes()[iv.box];
   const double c = g_.boxCos(iv.box), s = g_.boxSin(iv.box);
   const double rx = x - b.center[0], ry = y - b.center[1];
   const double lx = c * rx + s * ry, ly = -s * rx + c * ry;
-  return texture(iv.face == 0 ? ly : lx, z, b.texture, 16u + iv.box * 4u + static_cast<uint32_t>(iv.face),
-                 iv.face == 0 ? 145 : 120);
+  return textureAt(iv.face == 0 ? ly : lx, z, b.texture, 16u + iv.box * 4u + static_cast<uint32_t>(iv.face),
+                   iv.face == 0 ? 145 : 120, cache());
 }
 
-uint8_t Renderer::shadeHorizontal(int kind, uint32_t box, double x, double y, bool top) const {
-  if (kind == 0) return texture(x, y, g_.wallTexture(), 3u, 175);
-  if (kind == 2) return texture(x, y, g_.floorTexture(), 5u, 105);
+inline uint8_t Renderer::shadeHorizontal(int kind, uint32_t box, double x, double y, bool top) const {
+  if (kind == 0) return textureAt(x, y, g_.wallTexture(), 3u, 175, cache());
+  if (kind == 2) return floorShade(x, y);
   const Box& b = g_.boxes()[box];
   const double c = g_.boxCos(box), s = g_.boxSin(box);
   const double rx = x - b.center[0], ry = y - b.center[1];
-  return texture(c * rx + s * ry, -s * rx + c * ry, b.texture, 16u + box * 4u + (top ? 2u : 3u), top ? 170 : 90);
+  return textureAt(c * rx + s * ry, -s * rx + c * ry, b.texture, 16u + box * 4u + (top ? 2u : 3u), top ? 170 : 90,
+                   cache());
 }
 
 void Renderer::render(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
-  out->world_T_camera = pose.toIsometry();
   if (std::fabs(pose.pitch) < 1e-9) renderLevel(spec, pose, out);
-  else renderGeneric(spec, pose, out);
+  else if (!renderOverhead(spec, pose, out)) renderGeneric(spec, pose, out);
+}
+
+namespace {
+constexpr int kOverheadBins = 240;  // 1.5 degree azimuth bins: occlusion edges within 5 cm at 3.6 m
+}  // namespace
+
+const Renderer::OverheadLayout& Renderer::overheadLayout(const CameraSpec& spec, double pitch) {
+  if (overhead_.width == spec.width && overhead_.height == spec.height && overhead_.fx == spec.fx() &&
+      overhead_.pitch == pitch)
+    return overhead_;
+  OverheadLayout L;
+  L.width = spec.width;
+  L.height = spec.height;
+  L.fx = spec.fx();
+  L.pitch = pitch;
+  L.valid = true;
+  CameraPose p0;
+  p0.pitch = pitch;
+  const Eigen::Matrix3d R = p0.toIsometry().linear();
+  std::vector<std::pair<int, OverheadPixel>> tmp;
+  tmp.reserve(static_cast<std::size_t>(spec.width) * spec.height);
+  for (int v = 0; v < spec.height; ++v)
+    for (int u = 0; u < spec.width; ++u) {
+      const Eigen::Vector3d d = R * Eigen::Vector3d((u + 0.5 - spec.cx()) / spec.fx(), (v + 0.5 - spec.cy()) / spec.fy(), 1.0);
+      if (d.z() > -1e-6) L.valid = false;  // a ray that does not descend: not an overhead camera
+      const double h = std::hypot(d.x(), d.y());
+      OverheadPixel px;
+      px.inv_dz = static_cast<float>(1.0 / -d.z());
+      px.rho = static_cast<float>(h / -d.z());
+      px.k = h > 1e-12 ? static_cast<float>(1.0 / h) : 0.0f;
+      px.cos_a = h > 1e-12 ? static_cast<float>(d.x() / h) : 1.0f;
+      px.sin_a = h > 1e-12 ? static_cast<float>(d.y() / h) : 0.0f;
+      px.index = v * spec.width + u;
+      int bin = static_cast<int>(std::floor((std::atan2(d.y(), d.x()) + M_PI) / (2 * M_PI) * kOverheadBins));
+      bin = std::min(std::max(bin, 0), kOverheadBins - 1);
+      tmp.emplace_back(bin, px);
+    }
+  std::sort(tmp.begin(), tmp.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : a.second.rho < b.second.rho;
+  });
+  L.bin_begin.assign(kOverheadBins + 1, 0);
+  for (const auto& t : tmp) ++L.bin_begin[static_cast<std::size_t>(t.first) + 1];
+  for (int b = 0; b < kOverheadBins; ++b) L.bin_begin[b + 1] += L.bin_begin[b];
+  for (const auto& t : tmp) L.pixels.push_back(t.second);
+  L.bin_angle.resize(kOverheadBins);
+  for (int b = 0; b < kOverheadBins; ++b) L.bin_angle[b] = static_cast<float>(-M_PI + (b + 0.5) * 2 * M_PI / kOverheadBins);
+  overhead_ = std::move(L);
+  return overhead_;
+}
+
+bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
+  const double cz = pose.z;
+  if (cz <= g_.maxHeight() + 1e-6) return false;
+  const OverheadLayout& L = overheadLayout(spec, pose.pitch);
+  if (!L.valid) return false;
+  out->depth.create(spec.height, spec.width, CV_32FC1);
+  out->intensity.create(spec.height, spec.width, CV_8UC1);
+  float* depth = out->depth.ptr<float>(0);
+  uint8_t* shade = out->intensity.ptr<uint8_t>(0);
+  const double res = g_.resolution(), inv_res = 1.0 / res, ox = g_.originX(), oy = g_.originY();
+  const int nw = g_.width(), nh = g_.height();
+  const double cyaw = std::cos(pose.yaw), syaw = std::sin(pose.yaw);
+  const float min_r = static_cast<float>(spec.min_range), max_r = static_cast<float>(spec.max_range);
+  for (int b = 0; b < kOverheadBins; ++b) {
+    uint32_t i = L.bin_begin[static_cast<std::size_t>(b)];
+    const uint32_t end = L.bin_begin[static_cast<std::size_t>(b) + 1];
+    if (i == end) continue;
+    const double a = pose.yaw + L.bin_angle[static_cast<std::size_t>(b)];
+    const double ex = std::cos(a), ey = std::sin(a);
+    // Assigns the pixels whose rays enter the surface of height H between r_b and r_e: the
+    // ray of a pixel with rho (horizontal per unit descent) is below height H at r_e when
+    // rho <= r_e / (cz - H); it entered through the side at r_b or through the top.
+    auto assign = [&](double r_b, double r_e, double H, int32_t src, int face) {
+      const double drop = cz - H;
+      const double g = r_e / drop;
+      while (i < end && L.pixels[i].rho <= g) {
+        const OverheadPixel& p = L.pixels[i];
+        const double t_top = drop * p.inv_dz, t_side = r_b * p.k;
+        const bool side = t_side > t_top;
+        const double t = side ? t_side : t_top;
+        const double rh = side ? r_b : drop * p.rho;
+        // the pixel's own horizontal direction gives the exact texture position
+        const double dx = cyaw * p.cos_a - syaw * p.sin_a, dy = syaw * p.cos_a + cyaw * p.sin_a;
+        const double x = pose.x + rh * dx, y = pose.y + rh * dy;
+        uint8_t s;
+        if (src == WorldGeometry::kTopFloor) {
+          s = shadeHorizontal(2, 0, x, y, true);
+        } else if (!side) {
+          s = shadeHorizontal(src == WorldGeometry::kTopWall ? 0 : 1, static_cast<uint32_t>(std::max(src, 0)), x, y, true);
+        } else if (src == WorldGeometry::kTopWall) {
+          s = shadeSide(Interval{r_b, r_e, 0, H, 0, face < 0 ? 0 : face, 0}, x, y, cz - t / p.inv_dz);
+        } else {
+          const uint32_t id = static_cast<uint32_t>(src);
+          const Box& bx = g_.boxes()[id];
+          const double c = g_.boxCos(id), sn = g_.boxSin(id);
+          const double lx = c * (x - bx.center[0]) + sn * (y - bx.center[1]);
+          const double ly = -sn * (x - bx.center[0]) + c * (y - bx.center[1]);
+          const int f = std::fabs(lx) / bx.size[0] > std::fabs(ly) / bx.size[1] ? 0 : 1;
+          s = shadeSide(Interval{r_b, r_e, bx.zmin(), bx.zmax(), 1, f, id}, x, y, cz - t / p.inv_dz);
+        }
+        const float tf = static_cast<float>(t);
+        depth[p.index] = (tf >= min_r && tf <= max_r) ? tf : 0.0f;
+        shade[p.index] = s;
+        ++i;
+      }
+    };
+    // March outward through the height map, jumping over free floor with the distance field.
+    const double r_end = cz * L.pixels[end - 1].rho + res;
+    double s0 = 0.0, s1 = r_end;
+    if (clipToRect(pose.x, pose.y, ex, ey, g_.bounds(), &s0, &s1)) {
+      if (s0 > 0) assign(0.0, s0, 0.0, WorldGeometry::kTopFloor, -1);  // outside the raster: floor
+      const int stx = ex > 0 ? 1 : -1, sty = ey > 0 ? 1 : -1;
+      const double adx = std::fabs(ex), ady = std::fabs(ey);
+      const double tdx = adx > 1e-12 ? res / adx : kInf, tdy = ady > 1e-12 ? res / ady : kInf;
+      int cx = 0, cyc = 0, face = -1;
+      double tmx = kInf, tmy = kInf, s = s0;
+      auto init = [&](double at) {
+        const double gx = (pose.x + at * ex - ox) * inv_res, gy = (pose.y + at * ey - oy) * inv_res;
+        cx = std::min(std::max(fastFloor(gx), 0), nw - 1);
+        cyc = std::min(std::max(fastFloor(gy), 0), nh - 1);
+        tmx = adx > 1e-12 ? at + (ex > 0 ? (cx + 1) - gx : gx - cx) * tdx : kInf;
+        tmy = ady > 1e-12 ? at + (ey > 0 ? (cyc + 1) - gy : gy - cyc) * tdy : kInf;
+      };
+      init(s);
+      while (s <= s1 && i < end) {
+        const float D = g_.freeDistance(cx, cyc);
+        if (D > 2.0f) {
+          const double s_next = s + (D - 1.5f) * res;
+          assign(s, std::min(s_next, s1), 0.0, WorldGeometry::kTopFloor, -1);
+          s = s_next;
+          if (s > s1) break;
+          init(s);
+          face = -1;
+          continue;
+        }
+        const double next = std::min(std::min(tmx, tmy), s1);
+        assign(s, next, g_.topHeight(cx, cyc), g_.topSource(cx, cyc), face);
+        if (tmx < tmy) {
+          cx += stx;
+          s = tmx;
+          tmx += tdx;
+          face = 0;
+        } else {
+          cyc += sty;
+          s = tmy;
+          tmy += tdy;
+          face = 1;
+        }
+        if (cx < 0 || cyc < 0 || cx >= nw || cyc >= nh) break;
+      }
+    }
+    assign(0.0, kInf, 0.0, WorldGeometry::kTopFloor, -1);  // the rest: floor beyond the raster
+  }
+  return true;
 }
 
 void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
@@ -261,19 +451,24 @@ void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, Camer
   const double fxw = std::cos(pose.yaw), fyw = std::sin(pose.yaw);  // forward
   const double rxw = std::sin(pose.yaw), ryw = -std::cos(pose.yaw);  // right
   const double cz = pose.z;
-  std::vector<double> yv(static_cast<std::size_t>(H));
-  for (int v = 0; v < H; ++v) yv[static_cast<std::size_t>(v)] = (v + 0.5 - ccy) / fy;
+  std::vector<double> yv(static_cast<std::size_t>(H)), cz_over_yv(static_cast<std::size_t>(H));
+  for (int v = 0; v < H; ++v) {
+    yv[static_cast<std::size_t>(v)] = (v + 0.5 - ccy) / fy;
+    cz_over_yv[static_cast<std::size_t>(v)] = yv[static_cast<std::size_t>(v)] > 0 ? cz / yv[static_cast<std::size_t>(v)] : kInf;
+  }
+  float* depth0 = out->depth.ptr<float>(0);
+  uint8_t* shade0 = out->intensity.ptr<uint8_t>(0);
   for (int u = 0; u < W; ++u) {
     const double xu = (u + 0.5 - ccx) / fx;
     const double hx = fxw + xu * rxw, hy = fyw + xu * ryw;
-    const double hn = std::sqrt(hx * hx + hy * hy);
-    const double ex = hx / hn, ey = hy / hn;
+    const double hn = std::sqrt(hx * hx + hy * hy), inv_hn = 1.0 / hn;
+    const double ex = hx * inv_hn, ey = hy * inv_hn;
     const double s_max = spec.max_range * hn;
     const double m_top = -yv.front() / hn, m_bottom = -yv.back() / hn;
     collectIntervals(pose.x, pose.y, ex, ey, s_max, cz, m_top, m_bottom);
     for (int v = 0; v < H; ++v) {
-      const double m = -yv[static_cast<std::size_t>(v)] / hn;
-      const double s_floor = m < 0 ? -cz / m : kInf;
+      const double m = -yv[static_cast<std::size_t>(v)] * inv_hn;
+      const double s_floor = cz_over_yv[static_cast<std::size_t>(v)] * hn;  // where the ray meets the floor
       double s_hit = kInf;
       uint8_t shade = 200;  // nothing within range: a bright, plain background
       bool found = false;
@@ -287,7 +482,7 @@ void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, Camer
           break;
         }
         if (z_in > iv.zhi && m < 0) {
-          const double st = (iv.zhi - cz) / m;
+          const double st = (iv.zhi - cz) / m;  // rare: only rays that cross a box top
           if (st <= iv.s_out) {
             s_hit = st;
             shade = shadeHorizontal(iv.kind, iv.box, pose.x + ex * st, pose.y + ey * st, true);
@@ -308,9 +503,9 @@ void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, Camer
         s_hit = s_floor;
         shade = shadeHorizontal(2, 0, pose.x + ex * s_floor, pose.y + ey * s_floor, true);
       }
-      const double depth = s_hit / hn;
-      out->depth.at<float>(v, u) = (depth >= spec.min_range && depth <= spec.max_range) ? static_cast<float>(depth) : 0.0f;
-      out->intensity.at<uint8_t>(v, u) = shade;
+      const double depth = s_hit * inv_hn;
+      depth0[v * W + u] = (depth >= spec.min_range && depth <= spec.max_range) ? static_cast<float>(depth) : 0.0f;
+      shade0[v * W + u] = shade;
     }
   }
 }

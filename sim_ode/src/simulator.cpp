@@ -1,6 +1,7 @@
 #include "acslam/sim/simulator.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace acslam {
@@ -96,7 +97,9 @@ CameraPose Simulator::cameraPose(std::size_t i) const {
 }
 
 void Simulator::renderCamera(std::size_t i, CameraFrame* out) {
+  const auto t0 = std::chrono::steady_clock::now();
   renderer_.render(robots_.at(i).camera, cameraPose(i), out);
+  camera_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out->stamp = time_;
   ++frames_;
 }
@@ -104,7 +107,9 @@ void Simulator::renderCamera(std::size_t i, CameraFrame* out) {
 void Simulator::renderScan(std::size_t i, LaserScanData* out) {
   const BodyState s = physics_->state(i);
   const LaserSpec& l = robots_.at(i).laser;
+  const auto t0 = std::chrono::steady_clock::now();
   renderer_.scan(l, s.x, s.y, l.height, s.yaw, out);
+  scan_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out->stamp = time_;
   ++scans_;
 }
@@ -123,35 +128,41 @@ std::vector<Point2D> lawnmower(const Bounds& b, double spacing, double margin) {
 }
 
 void WanderController::update(const LaserScanData& scan, double t, double* v, double* w) {
-  // Closest return in the front sector (+-35 deg) and which side is more open.
-  double front = 1e9, left = 0, right = 0;
+  // Follow-the-gap wandering: keep a preferred heading (re-drawn every 8-20 s), steer toward
+  // the open beam nearest to it, and turn in place when something is close ahead.
+  double front = 1e9, best_score = -1e9, best_angle = 0.0;
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI), period(8.0, 20.0);
+  if (t >= next_change_) {
+    bias_ = heading(rng_);
+    next_change_ = t + period(rng_);
+  }
+  const double preferred = bias_ - heading_;  // relative to the robot
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const double r = std::isfinite(scan.ranges[i]) ? scan.ranges[i] : scan.range_max;
-    if (std::fabs(a) < 0.61) front = std::min(front, r);
-    if (a > 0.3 && a < 1.6) left += r;
-    if (a < -0.3 && a > -1.6) right += r;
+    if (std::fabs(a) < 0.45) front = std::min(front, r);
+    if (r < 1.2) continue;
+    const double score = std::min(r, 4.0) - 1.5 * std::fabs(std::remainder(a - preferred, 2 * M_PI));
+    if (score > best_score) {
+      best_score = score;
+      best_angle = a;
+    }
   }
-  if (t < turn_until_) {
+  if (t < turn_until_ || front < 0.5) {
+    if (t >= turn_until_) {
+      std::uniform_real_distribution<double> dur(0.5, 1.5);
+      turn_dir_ = best_angle >= 0 ? 1.0 : -1.0;
+      turn_until_ = t + dur(rng_);
+    }
     *v = 0.0;
     *w = turn_dir_ * 1.2;
-    return;
+  } else {
+    *v = front < 1.0 ? 0.25 : 0.45;
+    *w = std::clamp(1.5 * best_angle, -1.0, 1.0);
   }
-  if (front < 0.55) {
-    std::uniform_real_distribution<double> u(0.6, 2.0);
-    turn_dir_ = left >= right ? 1.0 : -1.0;
-    turn_until_ = t + u(rng_);
-    *v = 0.0;
-    *w = turn_dir_ * 1.2;
-    return;
-  }
-  if (t >= next_change_) {
-    std::uniform_real_distribution<double> u(-0.5, 0.5), dt(2.0, 6.0);
-    bias_ = u(rng_);
-    next_change_ = t + dt(rng_);
-  }
-  *v = front < 1.0 ? 0.25 : 0.45;
-  *w = bias_;
+  // heading dead-reckoned from the commands (the controller sees no pose, only its scan)
+  heading_ = std::remainder(heading_ + *w * (last_t_ >= 0 ? t - last_t_ : 0.0), 2 * M_PI);
+  last_t_ = t;
 }
 
 }  // namespace sim

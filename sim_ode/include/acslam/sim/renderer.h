@@ -8,6 +8,7 @@
 // many keypoints on textured surfaces and few on plain ones.
 #pragma once
 
+#include <climits>
 #include <cstdint>
 #include <vector>
 
@@ -31,7 +32,6 @@ struct CameraFrame {
   double stamp = 0;
   cv::Mat depth;      // CV_32FC1, metres along the optical axis; 0 = no return (out of range)
   cv::Mat intensity;  // CV_8UC1
-  Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();
 };
 
 struct LaserScanData {
@@ -52,7 +52,17 @@ class Renderer {
   // The texture value of a surface point (exposed for tests).
   static uint8_t texture(double u, double v, double density, uint32_t surface, uint8_t base);
 
+ public:
+  // One-entry cache of the last texel shaded (consecutive pixels often share it).
+  struct TexelCache {
+    int32_t i = INT32_MIN, j = 0;
+    uint32_t surface = 0;
+    uint8_t value = 0;
+  };
+
  private:
+  TexelCache* cache() const { return &texel_cache_; }
+  mutable TexelCache texel_cache_;
   struct Interval {
     double s_in, s_out;   // horizontal distances along the column plane
     double zlo, zhi;
@@ -64,10 +74,33 @@ class Renderer {
                         double m_bottom);
   void renderLevel(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
   void renderGeneric(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
+  // Cameras above every solid whose rays all descend (the UAV's): voxel-space rendering of
+  // the height map along vertical planes (azimuth bins of the pixels' rays).
+  bool renderOverhead(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
+  struct OverheadPixel {
+    float rho;       // horizontal distance per metre of descent
+    float k;         // depth per metre of horizontal distance
+    float inv_dz;    // depth per metre of descent
+    float cos_a, sin_a;  // horizontal direction relative to the camera's yaw
+    int32_t index;   // v * width + u
+  };
+  struct OverheadLayout {
+    int width = 0, height = 0;
+    double fx = 0, pitch = 0;
+    std::vector<uint32_t> bin_begin;    // pixels of bin b: [bin_begin[b], bin_begin[b + 1])
+    std::vector<OverheadPixel> pixels;  // sorted by (bin, rho)
+    std::vector<float> bin_angle;
+    bool valid = false;
+  };
+  const OverheadLayout& overheadLayout(const CameraSpec& spec, double pitch);
+  OverheadLayout overhead_;
   bool boxSlab2D(uint32_t box, double px, double py, double dx, double dy, double* t0, double* t1, int* face) const;
   uint8_t shadeSide(const Interval& iv, double x, double y, double z) const;
   uint8_t shadeHorizontal(int kind, uint32_t box, double x, double y, bool top) const;
 
+  uint8_t floorShade(double x, double y) const;
+  std::vector<uint8_t> floor_tex_;
+  int floor_i0_ = 0, floor_j0_ = 0, floor_nx_ = 0, floor_ny_ = 0;
   const WorldGeometry& g_;
   std::vector<uint32_t> box_stamp_;
   uint32_t stamp_ = 0;

@@ -67,6 +67,9 @@ class Simulator {
 
   std::size_t framesRendered() const { return frames_; }
   std::size_t scansRendered() const { return scans_; }
+  // Wall time spent rendering cameras and scans so far (s), for benchmarks.
+  double cameraSeconds() const { return camera_s_; }
+  double scanSeconds() const { return scan_s_; }
 
  private:
   const World& world_;
@@ -87,6 +90,7 @@ class Simulator {
   CameraFrame frame_;
   LaserScanData scan_;
   std::size_t frames_ = 0, scans_ = 0;
+  double camera_s_ = 0, scan_s_ = 0;
 };
 
 // Boustrophedon waypoints over `bounds` shrunk by `margin`, lines `spacing` apart along x.
@@ -101,7 +105,7 @@ class WanderController {
 
  private:
   std::mt19937_64 rng_;
-  double turn_until_ = -1, turn_dir_ = 1, next_change_ = 0, bias_ = 0;
+  double turn_until_ = -1, turn_dir_ = 1, next_change_ = 0, bias_ = 0, heading_ = 0, last_t_ = -1;
 };
 
 }  // namespace sim
