@@ -37,6 +37,8 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN
 # --- core: plain C++, no ROS ---------------------------------------------------------------
 add_library(acslam_core
   core/src/config.cpp
+  core/src/mapping/grid_merge.cpp
+  core/src/slam/uncertainty.cpp
   core/src/frontier_pipeline.cpp
   core/src/frontier_utils.cpp
   core/src/grid_map.cpp
@@ -112,7 +114,7 @@ if(CATKIN_ENABLE_TESTING)
       ACSLAM_SOURCE_DIR="${ACSLAM_REAL_SOURCE_DIR}"
       ACSLAM_SHARED_DIR="${ACSLAM_REAL_SOURCE_DIR}/../shared")
   # Algorithm tests: plain gtest, no ROS master, no pluginlib.
-  foreach(t test_grid_map_io test_parameters_config test_frontier_detectors)
+  foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})

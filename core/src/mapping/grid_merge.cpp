@@ -1,0 +1,145 @@
+#include "acslam/mapping/grid_merge.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "acslam/errors.h"
+
+namespace acslam {
+namespace {
+
+// 0 free, 1 occupied, -1 unknown / outside
+inline int classify(int8_t v, int occupied_from) {
+  if (v < 0) return -1;
+  return v >= occupied_from ? 1 : 0;
+}
+
+// Sample by truncation of the world point (no TF: the grids share a frame).
+inline int8_t sampleTrunc(const GridMap& m, double wx, double wy) {
+  const double lx = (wx - m.origin().x) / m.resolution(), ly = (wy - m.origin().y) / m.resolution();
+  if (lx < 0 || ly < 0) return GridMap::kUnknown;
+  const int x = static_cast<int>(lx), y = static_cast<int>(ly);
+  if (!m.inBounds(x, y)) return GridMap::kUnknown;
+  return m.at(x, y);
+}
+
+}  // namespace
+
+GridMap mergeGrids(const std::vector<GridInFrame>& grids, double resolution, int occupied_from) {
+  if (grids.empty()) throw MapError("mergeGrids: no grid to merge");
+  double res = resolution > 0 ? resolution : std::numeric_limits<double>::infinity();
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const auto& g : grids) {
+    if (!g.map || g.map->empty()) continue;
+    if (resolution <= 0) res = std::min(res, g.map->resolution());
+    const double c = std::cos(g.pose.yaw), s = std::sin(g.pose.yaw);
+    const double W = g.map->width() * g.map->resolution(), H = g.map->height() * g.map->resolution();
+    // corners of the grid (its own origin may be rotated too) in the target frame
+    for (const auto& k : {std::make_pair(0.0, 0.0), std::make_pair(W, 0.0), std::make_pair(0.0, H), std::make_pair(W, H)}) {
+      const double oc = std::cos(g.map->origin().yaw), os = std::sin(g.map->origin().yaw);
+      const double gx = g.map->origin().x + oc * k.first - os * k.second;
+      const double gy = g.map->origin().y + os * k.first + oc * k.second;
+      const double tx = g.pose.x + c * gx - s * gy, ty = g.pose.y + s * gx + c * gy;
+      x0 = std::min(x0, tx);
+      x1 = std::max(x1, tx);
+      y0 = std::min(y0, ty);
+      y1 = std::max(y1, ty);
+    }
+  }
+  if (x1 < x0) return GridMap(0, 0, std::isfinite(res) ? res : 0.05);
+  const int w = static_cast<int>(std::ceil((x1 - x0) / res - 1e-9));
+  const int h = static_cast<int>(std::ceil((y1 - y0) / res - 1e-9));
+  GridMap out(w, h, res, {x0, y0, 0.0}, GridMap::kUnknown);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Point2D p = out.cellCenter(x, y);
+      bool free = false, occ = false;
+      for (const auto& g : grids) {
+        if (!g.map || g.map->empty()) continue;
+        // target -> grid frame
+        const double c = std::cos(g.pose.yaw), s = std::sin(g.pose.yaw);
+        const double dx = p.x - g.pose.x, dy = p.y - g.pose.y;
+        Cell cell;
+        if (!g.map->worldToCell({c * dx + s * dy, -s * dx + c * dy}, &cell)) continue;
+        const int k = classify(g.map->at(cell), occupied_from);
+        occ |= k == 1;
+        free |= k == 0;
+      }
+      out.set(x, y, occ ? GridMap::kOccupied : (free ? GridMap::kFree : GridMap::kUnknown));
+    }
+  return out;
+}
+
+IouMap computeIou(const GridMap& a, const GridMap& b, int occupied_from) {
+  return computeIou(std::vector<const GridMap*>{&a, &b}, 2, occupied_from);
+}
+
+IouMap computeIou(const std::vector<const GridMap*>& maps, int min_known, int occupied_from) {
+  IouMap r;
+  std::vector<const GridMap*> m;
+  for (const GridMap* g : maps)
+    if (g && !g->empty()) {
+      if (std::fabs(g->origin().yaw) > 1e-9) throw MapError("computeIou: rotated grid origins are not supported");
+      m.push_back(g);
+    }
+  if (min_known < 1) throw MapError("computeIou: min_known must be >= 1");
+  if (static_cast<int>(m.size()) < min_known) {
+    r.map = GridMap(0, 0, 0.05);
+    return r;
+  }
+  // Region: for two maps the overlap rectangle [max(origins), min(ends)] (algorithm 1); in
+  // general the union box, where cells known to fewer than min_known maps stay unknown.
+  double res = 0, x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const GridMap* g : m) {
+    res = std::max(res, g->resolution());
+    x0 = std::min(x0, g->origin().x);
+    y0 = std::min(y0, g->origin().y);
+    x1 = std::max(x1, g->origin().x + g->width() * g->resolution());
+    y1 = std::max(y1, g->origin().y + g->height() * g->resolution());
+  }
+  if (m.size() == 2 && min_known == 2) {  // algorithm 1: the overlap rectangle
+    x0 = std::max(m[0]->origin().x, m[1]->origin().x);
+    y0 = std::max(m[0]->origin().y, m[1]->origin().y);
+    x1 = std::min(m[0]->origin().x + m[0]->width() * m[0]->resolution(), m[1]->origin().x + m[1]->width() * m[1]->resolution());
+    y1 = std::min(m[0]->origin().y + m[0]->height() * m[0]->resolution(), m[1]->origin().y + m[1]->height() * m[1]->resolution());
+  }
+  if (x1 <= x0 || y1 <= y0) {
+    r.map = GridMap(0, 0, res);
+    return r;
+  }
+  const int w = static_cast<int>(std::floor((x1 - x0) / res + 1e-9));
+  const int h = static_cast<int>(std::floor((y1 - y0) / res + 1e-9));
+  r.map = GridMap(w, h, res, {x0, y0, 0.0}, GridMap::kUnknown);
+  long inter = 0, uni = 0, known = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      // the cell centre (the authors' code samples the corner by truncation, which rounding
+      // sends into the neighbouring cell when the grids are aligned)
+      const double wx = x0 + (x + 0.5) * res, wy = y0 + (y + 0.5) * res;
+      int n_known = 0, n_occ = 0;
+      for (const GridMap* g : m) {
+        const int k = classify(sampleTrunc(*g, wx, wy), occupied_from);
+        if (k < 0) continue;
+        ++n_known;
+        n_occ += k;
+      }
+      if (n_known < min_known) continue;
+      ++known;
+      if (n_occ == 0) {
+        r.map.set(x, y, GridMap::kFree);
+      } else {
+        r.map.set(x, y, GridMap::kOccupied);
+        ++uni;
+        if (n_occ == n_known) ++inter;
+      }
+    }
+  const double a = res * res;
+  r.intersection_m2 = inter * a;
+  r.union_m2 = uni * a;
+  r.overlap_m2 = known * a;
+  r.score = uni > 0 ? static_cast<double>(inter) / uni : 0.0;
+  return r;
+}
+
+}  // namespace acslam
