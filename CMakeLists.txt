@@ -38,6 +38,9 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN
 add_library(acslam_core
   core/src/config.cpp
   core/src/mapping/grid_merge.cpp
+  core/src/slam/pose_estimation.cpp
+  core/src/slam/rgbd_frame.cpp
+  core/src/slam/tracker.cpp
   core/src/slam/uncertainty.cpp
   core/src/frontier_pipeline.cpp
   core/src/frontier_utils.cpp
@@ -121,7 +124,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} acslam_plugin_algorithms acslam_core gtest_main)
   endforeach()
   # Simulator tests: plain gtest.
-  foreach(t test_sim_world test_sim_physics test_sim_sensors)
+  foreach(t test_sim_world test_sim_physics test_sim_sensors test_slam_tracking)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})

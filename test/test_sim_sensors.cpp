@@ -29,7 +29,7 @@ TEST(Camera, DepthOfAWallAtAKnownDistance) {
   EXPECT_GT(wall_px, 160 * 40);
   EXPECT_NEAR(f.depth.at<float>(60, 80), 4.4, 1e-4);
   // bottom rows see the floor: depth = h / tan(angle below the axis)
-  const double yv = (119 + 0.5 - 60) / spec.fy();
+  const double yv = (119 - spec.cy()) / spec.fy();
   EXPECT_NEAR(f.depth.at<float>(119, 80), 0.3 / yv, 1e-4);
   // a wall closer than min_range gives no depth
   r.render(spec, {5.7, 2.5, 0.3, 0.0, 0.0}, &f);
@@ -48,8 +48,8 @@ TEST(Camera, BoxCornerLandsWherePinholeModelPredicts) {
   r.render(spec, {0.0, 0.0, 0.3, 0.0, 0.0}, &f);
   // corner (2.5, 1.0, 1.0): x_c = -1.0, y_c = -0.7, z_c = 2.5
   const double u = spec.cx() + spec.fx() * (-1.0 / 2.5), v = spec.cy() + spec.fy() * (-0.7 / 2.5);
-  const int ui = static_cast<int>(std::floor(u - 0.5)) + 1;  // first pixel centre right of the edge
-  const int vi = static_cast<int>(std::floor(v - 0.5)) + 1;  // first pixel centre below the edge
+  const int ui = static_cast<int>(std::floor(u)) + 1;  // first pixel centre (integer) right of the edge
+  const int vi = static_cast<int>(std::floor(v)) + 1;  // first pixel centre below the edge
   ASSERT_GT(ui, 1);
   ASSERT_GT(vi, 1);
   EXPECT_NEAR(f.depth.at<float>(vi, ui), 2.5, 1e-4) << "inside the corner";

@@ -310,7 +310,7 @@ const Renderer::OverheadLayout& Renderer::overheadLayout(const CameraSpec& spec,
   tmp.reserve(static_cast<std::size_t>(spec.width) * spec.height);
   for (int v = 0; v < spec.height; ++v)
     for (int u = 0; u < spec.width; ++u) {
-      const Eigen::Vector3d d = R * Eigen::Vector3d((u + 0.5 - spec.cx()) / spec.fx(), (v + 0.5 - spec.cy()) / spec.fy(), 1.0);
+      const Eigen::Vector3d d = R * Eigen::Vector3d((u - spec.cx()) / spec.fx(), (v - spec.cy()) / spec.fy(), 1.0);
       if (d.z() > -1e-6) L.valid = false;  // a ray that does not descend: not an overhead camera
       const double h = std::hypot(d.x(), d.y());
       OverheadPixel px;
@@ -453,13 +453,13 @@ void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, Camer
   const double cz = pose.z;
   std::vector<double> yv(static_cast<std::size_t>(H)), cz_over_yv(static_cast<std::size_t>(H));
   for (int v = 0; v < H; ++v) {
-    yv[static_cast<std::size_t>(v)] = (v + 0.5 - ccy) / fy;
+    yv[static_cast<std::size_t>(v)] = (v - ccy) / fy;
     cz_over_yv[static_cast<std::size_t>(v)] = yv[static_cast<std::size_t>(v)] > 0 ? cz / yv[static_cast<std::size_t>(v)] : kInf;
   }
   float* depth0 = out->depth.ptr<float>(0);
   uint8_t* shade0 = out->intensity.ptr<uint8_t>(0);
   for (int u = 0; u < W; ++u) {
-    const double xu = (u + 0.5 - ccx) / fx;
+    const double xu = (u - ccx) / fx;
     const double hx = fxw + xu * rxw, hy = fyw + xu * ryw;
     const double hn = std::sqrt(hx * hx + hy * hy), inv_hn = 1.0 / hn;
     const double ex = hx * inv_hn, ey = hy * inv_hn;
@@ -518,12 +518,12 @@ void Renderer::renderGeneric(const CameraSpec& spec, const CameraPose& pose, Cam
   const double fx = spec.fx(), fy = spec.fy(), ccx = spec.cx(), ccy = spec.cy();
   const double cz = pose.z, Hw = g_.wallHeight(), top = g_.maxHeight();
   for (int v = 0; v < H; ++v) {
-    const double yv = (v + 0.5 - ccy) / fy;
+    const double yv = (v - ccy) / fy;
     const Eigen::Vector3d row = R.col(1) * yv + R.col(2);
     float* depth_row = out->depth.ptr<float>(v);
     uint8_t* shade_row = out->intensity.ptr<uint8_t>(v);
     for (int u = 0; u < W; ++u) {
-      const Eigen::Vector3d d = row + R.col(0) * ((u + 0.5 - ccx) / fx);
+      const Eigen::Vector3d d = row + R.col(0) * ((u - ccx) / fx);
       const double hn = std::sqrt(d.x() * d.x() + d.y() * d.y());
       double t_hit = kInf;  // depth (d has unit z in the optical frame)
       uint8_t shade = 200;

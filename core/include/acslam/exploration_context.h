@@ -40,7 +40,7 @@ struct PoseGraphView {
 };
 
 struct CameraModel {
-  double fx = 138.6, fy = 138.6, cx = 80.0, cy = 60.0;  // 160x120, 60 deg HFOV
+  double fx = 138.6, fy = 138.6, cx = 79.5, cy = 59.5;  // 160x120, 60 deg HFOV, OpenCV convention
   int width = 160, height = 120;
   double min_range = 0.3, max_range = 5.0;
 };

@@ -58,8 +58,10 @@ struct CameraSpec {
   double rate_hz = 10.0;
   double fx() const;
   double fy() const { return fx(); }
-  double cx() const { return 0.5 * width; }
-  double cy() const { return 0.5 * height; }
+  // Principal point in the OpenCV / ROS convention (pixel centres at integer coordinates): the
+  // image centre, so pixel u's ray has x = (u - cx) / fx.
+  double cx() const { return 0.5 * (width - 1); }
+  double cy() const { return 0.5 * (height - 1); }
 };
 
 struct LaserSpec {

@@ -1,0 +1,40 @@
+// RGB-D pose estimation from 3D-3D correspondences: Kabsch (least-squares rigid transform),
+// RANSAC over minimal 3-point samples, then refinement on all inliers, and the information
+// matrix of the estimate.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "acslam/slam/uncertainty.h"
+
+namespace acslam {
+
+// T minimising sum |T * src_i - dst_i|^2 (rotation + translation, no scale).
+// Needs at least 3 non-collinear points; returns false otherwise.
+bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, Eigen::Isometry3d* T);
+
+struct RansacParams {
+  int iterations = 200;
+  double inlier_threshold = 0.04;  // m, residual |T src - dst|
+  int min_inliers = 15;
+  uint64_t seed = 1;
+};
+
+struct RigidEstimate {
+  bool ok = false;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // dst <- src
+  std::vector<int> inliers;                             // indices into the correspondences
+  double rmse = 0.0;                                    // over the inliers, m
+  // Information of T in the tangent space [translation (m), rotation (rad)] of a left
+  // perturbation: sum over inliers of J^T J / sigma^2, J = [I, -[T src]x], sigma^2 = the
+  // inliers' mean squared residual per axis (at least (0.005 m)^2).
+  Matrix6d information = Matrix6d::Zero();
+};
+
+RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                                  const RansacParams& params = {});
+
+}  // namespace acslam

@@ -1,0 +1,53 @@
+// ORB features of one RGB-D frame with their 3D points in the camera (optical) frame.
+// Works on any RGB-D frames (gray image + metric depth); nothing here knows the simulator.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+namespace acslam {
+
+struct PinholeCamera {
+  double fx = 138.56, fy = 138.56, cx = 79.5, cy = 59.5;  // OpenCV convention: pixel centres at integers
+  int width = 160, height = 120;
+  double min_depth = 0.3, max_depth = 5.0;
+  Eigen::Vector3d backProject(double u, double v, double z) const { return {(u - cx) * z / fx, (v - cy) * z / fy, z}; }
+};
+
+struct OrbParams {
+  int features = 400;
+  float scale_factor = 1.2f;
+  int levels = 4;
+  int edge_threshold = 15;  // small images: 15 px patches instead of ORB's 31
+  int patch_size = 15;
+  int fast_threshold = 12;
+};
+
+struct RgbdFrame {
+  double stamp = 0;
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;                  // CV_8UC1, 32 bytes per keypoint
+  std::vector<Eigen::Vector3d> points;  // camera frame; z = 0 when the depth is invalid
+  int validPoints() const;
+  bool hasDepth(std::size_t i) const { return points[i].z() > 0.0; }
+};
+
+class OrbExtractor {
+ public:
+  explicit OrbExtractor(const OrbParams& params = {});
+  // gray: CV_8UC1; depth: CV_32FC1 metres, 0 or NaN = invalid. Keypoints without valid depth
+  // are kept (for matching) with z = 0.
+  RgbdFrame extract(const cv::Mat& gray, const cv::Mat& depth, const PinholeCamera& camera, double stamp) const;
+
+ private:
+  cv::Ptr<cv::ORB> orb_;
+};
+
+// Brute-force Hamming matching with Lowe's ratio test and a distance cap: returns pairs
+// (index in a, index in b).
+std::vector<std::pair<int, int>> matchOrb(const cv::Mat& a, const cv::Mat& b, double ratio = 0.8, int max_distance = 64);
+
+}  // namespace acslam

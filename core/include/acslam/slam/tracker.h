@@ -1,0 +1,96 @@
+// RGB-D tracking in the ORB-SLAM2 sense, compact: each frame is matched against the reference
+// keyframe (ORB, Hamming, ratio test) and its pose estimated from 3D-3D correspondences
+// (RANSAC, then refinement), with wheel odometry as the prior and as the fallback.
+// States: NotInitialized until a frame has enough 3D features; Ok while the inliers stay at or
+// above min_inliers; Lost below (e.g. facing a bare wall). While Lost, relocalization matches
+// the frame against the keyframes nearest the odometry-predicted pose and returns to Ok on
+// success. Keyframes are created when the camera has moved enough from the reference or the
+// inliers drop; each new keyframe adds a tracking edge to the pose graph with the information
+// of its estimate. The world frame is the odometry frame of the first frame.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "acslam/exploration_context.h"
+#include "acslam/slam/pose_estimation.h"
+#include "acslam/slam/rgbd_frame.h"
+
+namespace acslam {
+
+struct TrackerParams {
+  RansacParams ransac;
+  double match_ratio = 0.8;
+  int match_max_distance = 64;
+  int min_inliers = 20;            // fewer inliers -> Lost
+  double kf_translation = 0.25;    // m from the reference keyframe
+  double kf_rotation_deg = 15.0;
+  int reloc_candidates = 8;        // keyframes tried, nearest to the predicted pose first
+  int reloc_min_inliers = 25;
+  double max_jump = 0.5;           // m: an estimate this far from the odometry prediction is rejected
+  double max_jump_deg = 30.0;
+  // Lost frames with enough features after which tracking re-anchors on the odometry pose with
+  // a new keyframe and an odometry edge (ORB-SLAM2 would stay lost); 0 = never.
+  int reanchor_after_frames = 50;
+};
+
+struct Keyframe {
+  int id = 0;
+  double stamp = 0;
+  Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();
+  RgbdFrame frame;
+};
+
+struct PoseGraphEdge {
+  enum class Type { Tracking, Odometry, LoopClosure };
+  int from = 0, to = 0;
+  Type type = Type::Tracking;
+  Eigen::Isometry3d from_T_to = Eigen::Isometry3d::Identity();
+  Matrix6d information = Matrix6d::Identity();
+};
+
+struct TrackResult {
+  SlamState state = SlamState::NotInitialized;
+  Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();
+  int matches = 0;
+  int inliers = 0;
+  bool new_keyframe = false;
+  bool relocalized = false;
+  bool became_lost = false;
+};
+
+class Tracker {
+ public:
+  Tracker(const PinholeCamera& camera, const TrackerParams& params = {});
+
+  // odom_T_camera: the camera pose from wheel odometry at this frame (nullptr: none, constant
+  // position prior and no fallback).
+  TrackResult track(const RgbdFrame& frame, const Eigen::Isometry3d* odom_T_camera);
+
+  SlamState state() const { return state_; }
+  const Eigen::Isometry3d& pose() const { return world_T_camera_; }
+  const std::vector<Keyframe>& keyframes() const { return keyframes_; }
+  const std::vector<PoseGraphEdge>& edges() const { return edges_; }
+  int lostEvents() const { return lost_events_; }
+  int relocalizations() const { return relocalizations_; }
+
+ private:
+  // Matches `frame` to keyframe k and estimates world_T_camera; ok with enough inliers.
+  RigidEstimate estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches) const;
+  bool plausible(const Eigen::Isometry3d& est, const Eigen::Isometry3d& predicted) const;
+  void addKeyframe(const RgbdFrame& frame, const Eigen::Isometry3d& pose, PoseGraphEdge::Type type, const Matrix6d& info);
+
+  PinholeCamera camera_;
+  TrackerParams params_;
+  SlamState state_ = SlamState::NotInitialized;
+  Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_odom_ = Eigen::Isometry3d::Identity();
+  bool have_odom_ = false;
+  std::vector<Keyframe> keyframes_;
+  std::vector<PoseGraphEdge> edges_;
+  int ref_ = -1;
+  int lost_events_ = 0, relocalizations_ = 0, lost_frames_ = 0;
+};
+
+}  // namespace acslam

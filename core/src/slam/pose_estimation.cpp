@@ -1,0 +1,118 @@
+#include "acslam/slam/pose_estimation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <Eigen/SVD>
+
+namespace acslam {
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+std::vector<int> inliersOf(const Eigen::Isometry3d& T, const std::vector<Eigen::Vector3d>& src,
+                           const std::vector<Eigen::Vector3d>& dst, double thr2) {
+  std::vector<int> in;
+  for (std::size_t i = 0; i < src.size(); ++i)
+    if ((T * src[i] - dst[i]).squaredNorm() <= thr2) in.push_back(static_cast<int>(i));
+  return in;
+}
+
+}  // namespace
+
+bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, Eigen::Isometry3d* T) {
+  const std::size_t n = src.size();
+  if (n < 3 || dst.size() != n) return false;
+  Eigen::Vector3d ms = Eigen::Vector3d::Zero(), md = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    ms += src[i];
+    md += dst[i];
+  }
+  ms /= static_cast<double>(n);
+  md /= static_cast<double>(n);
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) H += (src[i] - ms) * (dst[i] - md).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  // degenerate (collinear or coincident) samples have two tiny singular values
+  if (svd.singularValues()(1) < 1e-9 * std::max(1.0, svd.singularValues()(0))) return false;
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
+  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+  T->setIdentity();
+  T->linear() = R;
+  T->translation() = md - R * ms;
+  return true;
+}
+
+RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                                  const RansacParams& p) {
+  RigidEstimate best;
+  const int n = static_cast<int>(src.size());
+  if (n < 3 || static_cast<int>(dst.size()) != n) return best;
+  const double thr2 = p.inlier_threshold * p.inlier_threshold;
+  std::mt19937_64 rng(p.seed);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  std::vector<int> best_in;
+  Eigen::Isometry3d best_T = Eigen::Isometry3d::Identity();
+  for (int it = 0; it < p.iterations; ++it) {
+    const int a = pick(rng), b = pick(rng), c = pick(rng);
+    if (a == b || b == c || a == c) continue;
+    Eigen::Isometry3d T;
+    if (!kabsch({src[a], src[b], src[c]}, {dst[a], dst[b], dst[c]}, &T)) continue;
+    // the sample itself must be consistent (rigid distances)
+    std::vector<int> in = inliersOf(T, src, dst, thr2);
+    if (in.size() > best_in.size()) {
+      best_in = std::move(in);
+      best_T = T;
+      if (static_cast<int>(best_in.size()) > 0.8 * n) break;
+    }
+  }
+  if (static_cast<int>(best_in.size()) < std::max(3, p.min_inliers)) {
+    best.inliers = best_in;
+    return best;
+  }
+  // Refinement: re-fit on the inliers and re-select, a few times.
+  for (int r = 0; r < 3; ++r) {
+    std::vector<Eigen::Vector3d> s, d;
+    for (int i : best_in) {
+      s.push_back(src[static_cast<std::size_t>(i)]);
+      d.push_back(dst[static_cast<std::size_t>(i)]);
+    }
+    Eigen::Isometry3d T;
+    if (!kabsch(s, d, &T)) break;
+    std::vector<int> in = inliersOf(T, src, dst, thr2);
+    best_T = T;
+    if (in.size() == best_in.size()) {
+      best_in = std::move(in);
+      break;
+    }
+    best_in = std::move(in);
+  }
+  if (static_cast<int>(best_in.size()) < std::max(3, p.min_inliers)) {
+    best.inliers = best_in;
+    return best;
+  }
+  best.ok = true;
+  best.T = best_T;
+  best.inliers = best_in;
+  double ss = 0.0;
+  for (int i : best_in) ss += (best_T * src[static_cast<std::size_t>(i)] - dst[static_cast<std::size_t>(i)]).squaredNorm();
+  best.rmse = std::sqrt(ss / best_in.size());
+  const double sigma2 = std::max(ss / (3.0 * best_in.size()), 0.005 * 0.005);
+  Matrix6d H = Matrix6d::Zero();
+  for (int i : best_in) {
+    Eigen::Matrix<double, 3, 6> J;
+    J.leftCols<3>() = Eigen::Matrix3d::Identity();
+    J.rightCols<3>() = -skew(best_T * src[static_cast<std::size_t>(i)]);
+    H += J.transpose() * J;
+  }
+  best.information = H / sigma2;
+  return best;
+}
+
+}  // namespace acslam

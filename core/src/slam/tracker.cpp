@@ -1,0 +1,147 @@
+#include "acslam/slam/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace acslam {
+namespace {
+
+double angleOf(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); }
+
+}  // namespace
+
+Tracker::Tracker(const PinholeCamera& camera, const TrackerParams& params) : camera_(camera), params_(params) {}
+
+RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches) const {
+  const auto pairs = matchOrb(k.frame.descriptors, frame.descriptors, params_.match_ratio, params_.match_max_distance);
+  std::vector<Eigen::Vector3d> src, dst;
+  for (const auto& [ik, ic] : pairs) {
+    if (!k.frame.hasDepth(static_cast<std::size_t>(ik)) || !frame.hasDepth(static_cast<std::size_t>(ic))) continue;
+    src.push_back(frame.points[static_cast<std::size_t>(ic)]);
+    dst.push_back(k.world_T_camera * k.frame.points[static_cast<std::size_t>(ik)]);
+  }
+  if (matches) *matches = static_cast<int>(src.size());
+  RansacParams rp = params_.ransac;
+  rp.min_inliers = params_.min_inliers;
+  return estimateRigidRansac(src, dst, rp);
+}
+
+bool Tracker::plausible(const Eigen::Isometry3d& est, const Eigen::Isometry3d& predicted) const {
+  const Eigen::Isometry3d d = predicted.inverse() * est;
+  return d.translation().norm() <= params_.max_jump && angleOf(d.linear()) * 180.0 / M_PI <= params_.max_jump_deg;
+}
+
+void Tracker::addKeyframe(const RgbdFrame& frame, const Eigen::Isometry3d& pose, PoseGraphEdge::Type type,
+                          const Matrix6d& info) {
+  Keyframe k;
+  k.id = static_cast<int>(keyframes_.size());
+  k.stamp = frame.stamp;
+  k.world_T_camera = pose;
+  k.frame = frame;
+  if (ref_ >= 0) {
+    PoseGraphEdge e;
+    e.from = keyframes_[static_cast<std::size_t>(ref_)].id;
+    e.to = k.id;
+    e.type = type;
+    e.from_T_to = keyframes_[static_cast<std::size_t>(ref_)].world_T_camera.inverse() * pose;
+    e.information = info;
+    edges_.push_back(e);
+  }
+  keyframes_.push_back(std::move(k));
+  ref_ = static_cast<int>(keyframes_.size()) - 1;
+}
+
+TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom) {
+  TrackResult r;
+  // Prediction from odometry (or constant position).
+  Eigen::Isometry3d predicted = world_T_camera_;
+  if (odom) {
+    if (have_odom_) predicted = world_T_camera_ * (last_odom_.inverse() * *odom);
+    else predicted = *odom;  // the world frame is the odometry frame
+    last_odom_ = *odom;
+    have_odom_ = true;
+  }
+  const int enough = 2 * params_.min_inliers;
+
+  if (state_ == SlamState::NotInitialized) {
+    world_T_camera_ = predicted;
+    if (frame.validPoints() >= enough) {
+      addKeyframe(frame, predicted, PoseGraphEdge::Type::Tracking, Matrix6d::Identity());
+      state_ = SlamState::Ok;
+      r.new_keyframe = true;
+    }
+    r.state = state_;
+    r.world_T_camera = world_T_camera_;
+    return r;
+  }
+
+  if (state_ == SlamState::Ok) {
+    const Keyframe& ref = keyframes_[static_cast<std::size_t>(ref_)];
+    RigidEstimate est = estimateAgainst(ref, frame, &r.matches);
+    r.inliers = static_cast<int>(est.inliers.size());
+    if (est.ok && (!odom || plausible(est.T, predicted))) {
+      world_T_camera_ = est.T;
+      const Eigen::Isometry3d d = ref.world_T_camera.inverse() * est.T;
+      const bool moved = d.translation().norm() > params_.kf_translation ||
+                         angleOf(d.linear()) * 180.0 / M_PI > params_.kf_rotation_deg;
+      if ((moved || r.inliers < enough) && frame.validPoints() >= enough) {
+        addKeyframe(frame, est.T, PoseGraphEdge::Type::Tracking, est.information);
+        r.new_keyframe = true;
+      }
+      r.state = state_;
+      r.world_T_camera = world_T_camera_;
+      return r;
+    }
+    state_ = SlamState::Lost;
+    ++lost_events_;
+    lost_frames_ = 0;
+    r.became_lost = true;
+  }
+
+  // Lost: relocalize against the keyframes nearest the predicted pose.
+  std::vector<int> order(keyframes_.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return (keyframes_[static_cast<std::size_t>(a)].world_T_camera.translation() - predicted.translation()).norm() <
+           (keyframes_[static_cast<std::size_t>(b)].world_T_camera.translation() - predicted.translation()).norm();
+  });
+  if (static_cast<int>(order.size()) > params_.reloc_candidates) order.resize(static_cast<std::size_t>(params_.reloc_candidates));
+  RigidEstimate best;
+  int best_k = -1;
+  for (int k : order) {
+    int m = 0;
+    RigidEstimate e = estimateAgainst(keyframes_[static_cast<std::size_t>(k)], frame, &m);
+    if (e.ok && static_cast<int>(e.inliers.size()) >= params_.reloc_min_inliers &&
+        e.inliers.size() > best.inliers.size()) {
+      best = e;
+      best_k = k;
+      r.matches = m;
+    }
+  }
+  if (best_k >= 0) {
+    state_ = SlamState::Ok;
+    ref_ = best_k;
+    world_T_camera_ = best.T;
+    ++relocalizations_;
+    r.relocalized = true;
+    r.inliers = static_cast<int>(best.inliers.size());
+  } else {
+    world_T_camera_ = predicted;  // odometry fallback
+    ++lost_frames_;
+    if (params_.reanchor_after_frames > 0 && odom && lost_frames_ >= params_.reanchor_after_frames &&
+        frame.validPoints() >= enough) {
+      // Odometry edge: about 5 cm and 3 deg standard deviation.
+      Matrix6d info = Matrix6d::Zero();
+      info.diagonal() << 400, 400, 400, 365, 365, 365;
+      addKeyframe(frame, predicted, PoseGraphEdge::Type::Odometry, info);
+      state_ = SlamState::Ok;
+      r.new_keyframe = true;
+    }
+  }
+  r.state = state_;
+  r.world_T_camera = world_T_camera_;
+  return r;
+}
+
+}  // namespace acslam

@@ -1,0 +1,148 @@
+// RGB-D tracking on frames rendered by sim_ode: Kabsch and RANSAC on known transforms, the
+// pose between two rendered frames, and a tracker that turns LOST in front of a plain wall and
+// recovers. The tracker sees only images, depth and wheel odometry; the truth is for checking.
+#include <cmath>
+#include <random>
+
+#include "acslam/sim/simulator.h"
+#include "acslam/slam/tracker.h"
+#include "sim_helpers.h"
+
+using namespace acslam;
+using namespace acslam_test;
+
+namespace {
+
+PinholeCamera cameraOf(const sim::CameraSpec& s) {
+  PinholeCamera c;
+  c.fx = s.fx();
+  c.fy = s.fy();
+  c.cx = s.cx();
+  c.cy = s.cy();
+  c.width = s.width;
+  c.height = s.height;
+  c.min_depth = s.min_range;
+  c.max_depth = s.max_range;
+  return c;
+}
+
+Eigen::Isometry3d basePose(double x, double y, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, 0);
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+double angleDeg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI; }
+
+}  // namespace
+
+TEST(PoseEstimation, KabschAndRansacOnAKnownTransform) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-2, 2);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.2, 1.0, -0.3).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.3, -0.2, 0.5);
+  std::vector<Eigen::Vector3d> src, dst;
+  for (int i = 0; i < 100; ++i) {
+    src.emplace_back(u(rng), u(rng), 2 + u(rng));
+    dst.push_back(T * src.back());
+  }
+  Eigen::Isometry3d E;
+  ASSERT_TRUE(kabsch(src, dst, &E));
+  EXPECT_LT((E.matrix() - T.matrix()).norm(), 1e-9);
+  EXPECT_FALSE(kabsch({src[0], src[0], src[0]}, {dst[0], dst[0], dst[0]}, &E)) << "degenerate sample accepted";
+  // 30 % outliers
+  for (int i = 0; i < 30; ++i) dst[static_cast<std::size_t>(i)] += Eigen::Vector3d(u(rng), u(rng), u(rng));
+  const RigidEstimate r = estimateRigidRansac(src, dst);
+  ASSERT_TRUE(r.ok);
+  EXPECT_LT((r.T.translation() - T.translation()).norm(), 1e-6);
+  EXPECT_GE(r.inliers.size(), 70u);
+  EXPECT_LE(r.inliers.size(), 72u);
+  EXPECT_GT(r.information(0, 0), 0.0);
+  EXPECT_TRUE(r.information.isApprox(r.information.transpose()));
+  // too few consistent points: not ok
+  std::vector<Eigen::Vector3d> few_s(src.begin() + 30, src.begin() + 40), few_d(dst.begin() + 30, dst.begin() + 40);
+  EXPECT_FALSE(estimateRigidRansac(few_s, few_d).ok);
+}
+
+TEST(PoseEstimation, RecoversTheTransformBetweenTwoRenderedFrames) {
+  const auto w = sim::openWorld(sourceDir() + "/worlds/house.yaml");
+  sim::Renderer r(*w->geometry);
+  const sim::CameraSpec spec = w->spec.robots[0].camera;
+  const PinholeCamera cam = cameraOf(spec);
+  OrbExtractor orb;
+  // robot_0's spawn point looking +y (a textured wall ~2 m away), then 0.19 m and 5 deg on
+  const sim::CameraPose p1{2.1, 2.9, 0.3, M_PI / 2, 0.0}, p2{2.04, 3.08, 0.3, M_PI / 2 + 0.09, 0.0};
+  sim::CameraFrame f1, f2;
+  r.render(spec, p1, &f1);
+  r.render(spec, p2, &f2);
+  const RgbdFrame a = orb.extract(f1.intensity, f1.depth, cam, 0.0), b = orb.extract(f2.intensity, f2.depth, cam, 0.1);
+  ASSERT_GT(a.validPoints(), 100);
+  std::vector<Eigen::Vector3d> src, dst;
+  for (const auto& [ia, ib] : matchOrb(a.descriptors, b.descriptors)) {
+    if (!a.hasDepth(static_cast<std::size_t>(ia)) || !b.hasDepth(static_cast<std::size_t>(ib))) continue;
+    src.push_back(b.points[static_cast<std::size_t>(ib)]);
+    dst.push_back(a.points[static_cast<std::size_t>(ia)]);
+  }
+  ASSERT_GT(src.size(), 25u);
+  RecordProperty("matches", static_cast<int>(src.size()));
+  const RigidEstimate e = estimateRigidRansac(src, dst);
+  ASSERT_TRUE(e.ok);
+  const Eigen::Isometry3d truth = p1.toIsometry().inverse() * p2.toIsometry();  // camera1 <- camera2
+  EXPECT_LT((e.T.translation() - truth.translation()).norm(), 0.02);
+  EXPECT_LT(angleDeg(e.T.linear().transpose() * truth.linear()), 1.0);
+  RecordProperty("inliers", static_cast<int>(e.inliers.size()));
+  RecordProperty("error_mm", static_cast<int>(1000 * (e.T.translation() - truth.translation()).norm()));
+}
+
+TEST(Tracker, TurnsLostInFrontOfAPlainWallAndRecovers) {
+  const auto w = sim::openWorld(sourceDir() + "/worlds/bare_wall_room.yaml");
+  sim::Simulator sim(*w, {0.01, 5});
+  const sim::CameraSpec spec = w->spec.robots[0].camera;
+  const Eigen::Isometry3d base_T_cam = sim::CameraPose{0, 0, spec.mount_height, 0, 0}.toIsometry();
+  const Pose2D spawn = w->spec.robots[0].pose;
+  Tracker tracker(cameraOf(spec));
+  OrbExtractor orb;
+  std::vector<SlamState> states;
+  double max_err = 0.0, err_ok = 0.0;
+  sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
+    if (i != 0) return;
+    const Pose2D o = sim.odometry(0);
+    const Eigen::Isometry3d odom_T_cam = basePose(o.x, o.y, o.yaw) * base_T_cam;
+    const TrackResult res = tracker.track(orb.extract(f.intensity, f.depth, cameraOf(spec), f.stamp), &odom_T_cam);
+    states.push_back(res.state);
+    // truth in the odometry frame of the spawn pose
+    const sim::BodyState s = sim.truth(0);
+    const Eigen::Isometry3d truth = basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam;
+    const double err = (res.world_T_camera.translation() - truth.translation()).norm();
+    max_err = std::max(max_err, err);
+    if (res.state == SlamState::Ok) err_ok = err;
+  });
+  auto drive = [&](double v, double om, double seconds) {
+    for (int k = 0; k < static_cast<int>(seconds / 0.01); ++k) {
+      sim.setCommand(0, v, om);
+      sim.step();
+    }
+  };
+  drive(0.0, 0.0, 0.5);         // initialise facing the bare wall 2.4 m away (floor in view)
+  drive(0.0, 1.0, M_PI);        // turn to the textured west wall
+  drive(0.0, -1.0, M_PI);       // and back
+  const int lost_before = tracker.lostEvents();
+  drive(0.4, 0.0, 4.5);         // up to 0.6 m from the bare wall: nothing but a plain wall in view
+  const bool lost_at_wall = tracker.state() == SlamState::Lost;
+  drive(-0.4, 0.0, 4.5);        // back
+  drive(0.0, 1.0, M_PI);        // face the textured wall again
+  drive(0.0, 0.0, 0.5);
+  EXPECT_TRUE(lost_at_wall) << "tracking did not turn LOST facing the plain wall";
+  EXPECT_GT(tracker.lostEvents(), lost_before);
+  EXPECT_EQ(tracker.state(), SlamState::Ok) << "did not recover";
+  EXPECT_GE(tracker.relocalizations(), 1);
+  EXPECT_LT(err_ok, 0.10) << "final tracked pose error (m)";
+  EXPECT_GE(tracker.keyframes().size(), 3u);
+  EXPECT_EQ(tracker.edges().size() + 1, tracker.keyframes().size());
+  RecordProperty("lost_events", tracker.lostEvents());
+  RecordProperty("relocalizations", tracker.relocalizations());
+  RecordProperty("keyframes", static_cast<int>(tracker.keyframes().size()));
+  RecordProperty("final_error_mm", static_cast<int>(1000 * err_ok));
+}
