@@ -14,6 +14,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
+find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED tinyxml2)
 pkg_check_modules(ODE REQUIRED ode)  # ODE has no CMake config; Debian builds it in double precision
@@ -32,12 +33,14 @@ endif()
 # Third-party headers are SYSTEM so that -Wall -Wextra applies to project code only.
 include_directories(core/include plugins/include ros/include sim_ode/include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR}
-                    ${YAML_CPP_INCLUDE_DIR} ${TINYXML2_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
+                    ${YAML_CPP_INCLUDE_DIR} ${TINYXML2_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS}
+                    ${OCTOMAP_INCLUDE_DIRS})
 
 # --- core: plain C++, no ROS ---------------------------------------------------------------
 add_library(acslam_core
   core/src/config.cpp
   core/src/mapping/grid_merge.cpp
+  core/src/mapping/octo_mapper.cpp
   core/src/slam/pose_estimation.cpp
   core/src/slam/rgbd_frame.cpp
   core/src/slam/tracker.cpp
@@ -51,7 +54,7 @@ add_library(acslam_core
   core/src/plugin.cpp
   core/src/plugin_catalog.cpp)
 target_compile_options(acslam_core PRIVATE ${ACSLAM_WARNINGS})
-target_link_libraries(acslam_core ${OpenCV_LIBS} yaml-cpp ${TINYXML2_LIBRARIES})
+target_link_libraries(acslam_core ${OpenCV_LIBS} yaml-cpp ${TINYXML2_LIBRARIES} ${OCTOMAP_LIBRARIES})
 
 # --- sim_ode: the ODE world simulator, plain C++ ----------------------------------------------
 add_library(acslam_sim

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "acslam/mapping/grid_merge.h"
+#include "acslam/mapping/octo_mapper.h"
 #include "acslam/slam/uncertainty.h"
 #include "test_helpers.h"
 
@@ -151,4 +152,82 @@ TEST(DOptimality, HandComputedMatrices) {
   EXPECT_LT(edgeDOptimalityFromInformation(100 * Matrix6d::Identity()), edgeDOptimalityFromInformation(Matrix6d::Identity()));
   EXPECT_NEAR(meanEdgeDOptimality({Matrix6d::Identity(), 4.0 * Matrix6d::Identity()}), (1.0 + 0.25) / 2, 1e-12);
   EXPECT_DOUBLE_EQ(meanEdgeDOptimality({}), 0.0);
+}
+
+namespace {
+
+// A wall (the plane x = 2, y in [-1, 1], z in [0, 2.5]) and the floor in front of it, sampled
+// like a depth camera at the origin would see them.
+std::vector<Eigen::Vector3d> wallAndFloor() {
+  std::vector<Eigen::Vector3d> pts;
+  for (double y = -1.0; y <= 1.0; y += 0.025) {
+    for (double z = 0.0; z <= 2.5; z += 0.05) pts.emplace_back(2.0, y, z);
+    for (double x = 0.4; x < 1.95; x += 0.025) pts.emplace_back(x, y, 0.0);
+  }
+  return pts;
+}
+
+int8_t cellAt(const GridMap& g, double x, double y) {
+  Cell c;
+  return g.worldToCell({x, y}, &c) ? g.at(c) : GridMap::kUnknown;
+}
+
+}  // namespace
+
+TEST(OctoMapper, KnownSceneProjectsToTheGrid) {
+  OctoMapper m;  // ground band 0.05 - 0.5 m
+  m.insert(wallAndFloor(), {0.0, 0.0, 0.3});
+  EXPECT_GT(m.updateGrid(), 100u);
+  const GridMap& g = m.grid();
+  EXPECT_EQ(cellAt(g, 2.025, 0.0), GridMap::kOccupied);  // the wall's voxel column
+  EXPECT_EQ(cellAt(g, 1.0, 0.0), GridMap::kFree);        // rays to the floor clear the band
+  EXPECT_EQ(cellAt(g, 1.0, 0.5), GridMap::kFree);
+  EXPECT_EQ(cellAt(g, 3.0, 0.0), GridMap::kUnknown);     // behind the wall
+  EXPECT_EQ(cellAt(g, 1.0, 3.0), GridMap::kUnknown);     // never seen
+  // the floor itself (z = 0) is below the band: not an obstacle
+  std::size_t occ = 0;
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x) occ += g.at(x, y) == GridMap::kOccupied && g.cellCenter(x, y).x < 1.95;
+  EXPECT_EQ(occ, 0u);
+  // nothing changed: nothing to update
+  EXPECT_EQ(m.updateGrid(), 0u);
+}
+
+TEST(OctoMapper, HeightBandsOfGroundRobotsAndUav) {
+  // a table top at 0.8 m (points at x in [1, 1.4]) and the wall
+  std::vector<Eigen::Vector3d> pts = wallAndFloor();
+  for (double x = 1.0; x <= 1.4; x += 0.025)
+    for (double y = -0.3; y <= 0.3; y += 0.025) pts.emplace_back(x, y, 0.8);
+  OctoMapper ground;
+  ground.insert(pts, {0.0, 0.0, 0.3});
+  ground.updateGrid();
+  EXPECT_NE(cellAt(ground.grid(), 1.2, 0.0), GridMap::kOccupied) << "a table top above 0.5 m is not a ground obstacle";
+  OctoMapperParams up;
+  up.z_min = 1.0;
+  up.z_max = 100.0;
+  up.max_range = 10.0;
+  OctoMapper uav(up);
+  uav.insert(pts, {1.0, 0.0, 5.0});
+  uav.updateGrid();
+  EXPECT_EQ(cellAt(uav.grid(), 2.025, 0.0), GridMap::kOccupied);  // wall above 1 m
+  EXPECT_NE(cellAt(uav.grid(), 1.2, 0.0), GridMap::kOccupied) << "below the UAV's band";
+  EXPECT_EQ(cellAt(uav.grid(), 1.2, 0.0), GridMap::kFree);  // the rays to the top cross the band
+}
+
+TEST(OctoMapper, IncrementalUpdatesAndGrowth) {
+  OctoMapper m;
+  m.insert(wallAndFloor(), {0.0, 0.0, 0.3});
+  const std::size_t first = m.updateGrid();
+  // a small new observation far away: the grid grows, old cells are kept, few columns change
+  std::vector<Eigen::Vector3d> far;
+  for (double y = 9.0; y <= 9.2; y += 0.025) far.emplace_back(10.0, y, 0.2);
+  m.insert(far, {9.0, 9.0, 0.3});
+  const std::size_t second = m.updateGrid();
+  EXPECT_LT(second, first);
+  EXPECT_EQ(cellAt(m.grid(), 10.025, 9.1), GridMap::kOccupied);
+  EXPECT_EQ(cellAt(m.grid(), 2.025, 0.0), GridMap::kOccupied);
+  EXPECT_EQ(cellAt(m.grid(), 1.0, 0.0), GridMap::kFree);
+  m.clear();
+  EXPECT_EQ(m.leafCount(), 0u);
+  EXPECT_TRUE(m.grid().empty());
 }

@@ -1,0 +1,58 @@
+// OctoMap mapping of one agent and its projection to a 2D occupancy grid in a height band.
+// Every point (ORB map points in the paper's mode, or dense depth) is inserted with the free
+// space along its ray from the camera; the band applies at projection: a grid column is
+// occupied if any occupied voxel has its centre in [z_min, z_max], free if it has free voxels
+// there and no occupied one, unknown otherwise. So floor points below the band are not
+// obstacles, yet the rays to them clear the band (how a ground robot sees free floor), and a
+// UAV with band [1, inf) ignores furniture below 1 m. The grid is kept incrementally: only the
+// columns OctoMap reports as changed are recomputed, and it grows as the map does.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "acslam/grid_map.h"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace acslam {
+
+struct OctoMapperParams {
+  double resolution = 0.05;  // m, voxels and grid cells
+  double z_min = 0.05;       // height band of obstacles (world z, m)
+  double z_max = 0.5;
+  double max_range = 5.0;    // m, longer rays are truncated (free space only)
+  double grow_margin = 2.0;  // m added around the map when the grid grows
+};
+
+class OctoMapper {
+ public:
+  explicit OctoMapper(const OctoMapperParams& params = {});
+  ~OctoMapper();
+  OctoMapper(const OctoMapper&) = delete;
+  OctoMapper& operator=(const OctoMapper&) = delete;
+
+  // Points in the world frame observed from `origin` (the camera centre).
+  void insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin);
+  // Recomputes the grid columns changed since the last call; returns how many.
+  std::size_t updateGrid();
+  const GridMap& grid() const { return grid_; }
+  std::size_t leafCount() const;
+  // Forgets everything (used to rebuild the map after a loop closure moved the keyframes).
+  void clear();
+  const OctoMapperParams& params() const { return params_; }
+
+ private:
+  void ensureCovers(double x, double y);
+  int8_t columnValue(double x, double y) const;
+
+  OctoMapperParams params_;
+  std::unique_ptr<octomap::OcTree> tree_;
+  GridMap grid_;
+};
+
+}  // namespace acslam
