@@ -42,6 +42,7 @@ add_library(acslam_core
   core/src/mapping/grid_merge.cpp
   core/src/mapping/octo_mapper.cpp
   core/src/slam/pose_estimation.cpp
+  core/src/slam/pose_graph.cpp
   core/src/slam/rgbd_frame.cpp
   core/src/slam/tracker.cpp
   core/src/slam/uncertainty.cpp
@@ -120,7 +121,7 @@ if(CATKIN_ENABLE_TESTING)
       ACSLAM_SOURCE_DIR="${ACSLAM_REAL_SOURCE_DIR}"
       ACSLAM_SHARED_DIR="${ACSLAM_REAL_SOURCE_DIR}/../shared")
   # Algorithm tests: plain gtest, no ROS master, no pluginlib.
-  foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty)
+  foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty test_pose_graph)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})

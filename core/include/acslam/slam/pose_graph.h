@@ -1,0 +1,49 @@
+// Pose graph over keyframes in SE(3), optimised with Levenberg-Marquardt on a sparse system
+// (Eigen). The error of an edge (i -> j, measurement Z, information Omega) is
+//   e = [t(E); log(R(E))],  E = Z^-1 * T_i^-1 * T_j,
+// the increment of a node is a right perturbation T <- T * Exp([dt; dtheta]), and the
+// Jacobians are computed by central differences (6 x 12 per edge). Node 0 is held fixed.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "acslam/slam/uncertainty.h"
+
+namespace acslam {
+
+class PoseGraph {
+ public:
+  struct Edge {
+    int from = 0, to = 0;
+    Eigen::Isometry3d measurement = Eigen::Isometry3d::Identity();  // from <- to
+    Matrix6d information = Matrix6d::Identity();
+    bool loop_closure = false;
+  };
+
+  int addNode(const Eigen::Isometry3d& pose);
+  void addEdge(const Edge& e);
+  std::size_t nodeCount() const { return nodes_.size(); }
+  const std::vector<Eigen::Isometry3d>& nodes() const { return nodes_; }
+  const std::vector<Edge>& edges() const { return edges_; }
+  void setNode(int i, const Eigen::Isometry3d& pose) { nodes_.at(static_cast<std::size_t>(i)) = pose; }
+
+  // Sum over edges of e^T Omega e.
+  double chi2() const;
+  // Runs up to `iterations` LM steps; returns the final chi2.
+  double optimize(int iterations = 20);
+  // Marginal covariance of node i (6x6, [t, theta]) from the last linearisation around the
+  // current estimate (the inverse of the Hessian restricted to node i). Node 0 has zero.
+  Matrix6d marginalCovariance(int i) const;
+
+  static Eigen::Matrix<double, 6, 1> edgeError(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj,
+                                               const Eigen::Isometry3d& Z);
+  static Eigen::Isometry3d retract(const Eigen::Isometry3d& T, const Eigen::Matrix<double, 6, 1>& d);
+
+ private:
+  std::vector<Eigen::Isometry3d> nodes_;
+  std::vector<Edge> edges_;
+};
+
+}  // namespace acslam
