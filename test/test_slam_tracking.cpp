@@ -2,7 +2,9 @@
 // pose between two rendered frames, and a tracker that turns LOST in front of a plain wall and
 // recovers. The tracker sees only images, depth and wheel odometry; the truth is for checking.
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include "acslam/sim/simulator.h"
 #include "acslam/slam/tracker.h"
@@ -145,4 +147,59 @@ TEST(Tracker, TurnsLostInFrontOfAPlainWallAndRecovers) {
   RecordProperty("relocalizations", tracker.relocalizations());
   RecordProperty("keyframes", static_cast<int>(tracker.keyframes().size()));
   RecordProperty("final_error_mm", static_cast<int>(1000 * err_ok));
+}
+
+TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
+  // One lap around the corridor loop (28 m) with noisy odometry, driven by a pure-pursuit
+  // script on the true pose (the test's driver, not the SLAM). Two trackers see the same
+  // frames and odometry, one with loop closure and one without.
+  // corridor_loop with Kinect-like depth noise, so that visual odometry drifts as it does on a
+  // real RGB-D camera
+  std::ifstream in(sourceDir() + "/worlds/corridor_loop.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto w = sim::openWorld(writeWorld(text.str() + "camera: {depth_noise: 0.0012}\n"));
+  ASSERT_GT(w->spec.robots[0].camera.depth_noise, 0.0);
+  sim::Simulator sim(*w, {0.01, 11});
+  const sim::CameraSpec spec = w->spec.robots[0].camera;
+  const Eigen::Isometry3d base_T_cam = sim::CameraPose{0, 0, spec.mount_height, 0, 0}.toIsometry();
+  const Pose2D spawn = w->spec.robots[0].pose;
+  TrackerParams with, without;
+  without.loop_closure = false;
+  Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without);
+  OrbExtractor orb;
+  Eigen::Isometry3d truth_cam = Eigen::Isometry3d::Identity();
+  sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
+    if (i != 0) return;
+    const Pose2D o = sim.odometry(0);
+    const Eigen::Isometry3d odom_T_cam = basePose(o.x, o.y, o.yaw) * base_T_cam;
+    const RgbdFrame rf = orb.extract(f.intensity, f.depth, cameraOf(spec), f.stamp);
+    lc.track(rf, &odom_T_cam);
+    nolc.track(rf, &odom_T_cam);
+    const sim::BodyState s = sim.truth(0);
+    truth_cam = basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam;
+  });
+  const std::vector<Point2D> route = {{9.15, 0.85}, {9.15, 6.15}, {0.85, 6.15}, {0.85, 0.85}, {4.0, 0.85}};
+  std::size_t next = 0;
+  for (int k = 0; k < 12000 && next < route.size(); ++k) {
+    const sim::BodyState s = sim.truth(0);
+    const double dx = route[next].x - s.x, dy = route[next].y - s.y;
+    if (std::hypot(dx, dy) < 0.15) {
+      ++next;
+      continue;
+    }
+    const double err = std::remainder(std::atan2(dy, dx) - s.yaw, 2 * M_PI);
+    sim.setCommand(0, std::fabs(err) < 0.3 ? 0.4 : 0.05, std::clamp(2.0 * err, -1.0, 1.0));
+    sim.step();
+  }
+  ASSERT_EQ(next, route.size()) << "the script did not finish the lap";
+  const double e_lc = (lc.pose().translation() - truth_cam.translation()).norm();
+  const double e_nolc = (nolc.pose().translation() - truth_cam.translation()).norm();
+  EXPECT_GE(lc.loopClosures(), 1);
+  EXPECT_EQ(nolc.loopClosures(), 0);
+  EXPECT_LT(e_lc, e_nolc) << "loop closure did not reduce the end-point error";
+  RecordProperty("loop_closures", lc.loopClosures());
+  RecordProperty("end_error_lc_mm", static_cast<int>(1000 * e_lc));
+  RecordProperty("end_error_no_lc_mm", static_cast<int>(1000 * e_nolc));
+  RecordProperty("keyframes", static_cast<int>(lc.keyframes().size()));
 }

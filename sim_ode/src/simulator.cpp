@@ -98,7 +98,17 @@ CameraPose Simulator::cameraPose(std::size_t i) const {
 
 void Simulator::renderCamera(std::size_t i, CameraFrame* out) {
   const auto t0 = std::chrono::steady_clock::now();
-  renderer_.render(robots_.at(i).camera, cameraPose(i), out);
+  const CameraSpec& spec = robots_.at(i).camera;
+  renderer_.render(spec, cameraPose(i), out);
+  if (spec.depth_noise > 0.0) {
+    std::normal_distribution<float> n01(0.0f, 1.0f);
+    const float k = static_cast<float>(spec.depth_noise);
+    for (int v = 0; v < out->depth.rows; ++v) {
+      float* d = out->depth.ptr<float>(v);
+      for (int u = 0; u < out->depth.cols; ++u)
+        if (d[u] > 0.0f) d[u] = std::max(1e-3f, d[u] + k * d[u] * d[u] * n01(rng_[i]));
+    }
+  }
   camera_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out->stamp = time_;
   ++frames_;

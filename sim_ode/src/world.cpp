@@ -144,7 +144,8 @@ class Reader {
 };
 
 CameraSpec readCamera(const std::string& file, const YAML::Node& n, const std::string& path, CameraSpec c) {
-  Reader r(file, n, path, {"width", "height", "hfov_deg", "min_range", "max_range", "mount_height", "pitch_deg", "rate_hz"});
+  Reader r(file, n, path,
+           {"width", "height", "hfov_deg", "min_range", "max_range", "mount_height", "pitch_deg", "rate_hz", "depth_noise"});
   c.width = r.integer("width", c.width, 8, 640);
   c.height = r.integer("height", c.height, 8, 480);
   c.hfov_deg = r.number("hfov_deg", c.hfov_deg, 10.0, 150.0);
@@ -154,6 +155,7 @@ CameraSpec readCamera(const std::string& file, const YAML::Node& n, const std::s
   c.mount_height = r.number("mount_height", c.mount_height, 0.0, 2.0);
   c.pitch_deg = r.number("pitch_deg", c.pitch_deg, -90.0, 90.0);
   c.rate_hz = r.number("rate_hz", c.rate_hz, 0.1, 100.0);
+  c.depth_noise = r.number("depth_noise", c.depth_noise, 0.0, 0.1);
   return c;
 }
 
@@ -182,7 +184,7 @@ WorldSpec parseWorld(const std::string& text, const std::string& file) {
   if (!root || root.IsNull()) throw WorldError("world " + file + ": the file is empty");
   Reader r(file, root, "",
            {"name", "description", "map", "wall_height", "texture", "floor_texture", "resolution", "odometry_noise",
-            "boxes", "robots"});
+            "camera", "boxes", "robots"});
   WorldSpec w;
   w.file = file;
   w.name = r.text("name", "", true);
@@ -220,6 +222,8 @@ WorldSpec parseWorld(const std::string& text, const std::string& file) {
       w.boxes.push_back(box);
     }
   }
+  CameraSpec default_camera;
+  if (r.has("camera")) default_camera = readCamera(file, r.get("camera"), "camera", default_camera);
   const YAML::Node robots = r.get("robots");
   if (!robots) throw WorldError("world " + file + ": missing key 'robots' (a list of at least one robot)");
   if (!robots.IsSequence() || robots.size() == 0) r.fail("robots", robots, "must be a list of at least one robot");
@@ -228,6 +232,7 @@ WorldSpec parseWorld(const std::string& text, const std::string& file) {
     const std::string path = "robots[" + std::to_string(i) + "]";
     Reader rb(file, robots[i], path, {"name", "type", "pose", "altitude", "camera", "laser"});
     RobotSpec rs;
+    rs.camera = default_camera;
     rs.name = rb.text("name", "", true);
     if (!names.insert(rs.name).second) rb.fail(path + ".name", robots[i]["name"], "is used by another robot");
     const std::string type = rb.text("type", "ground");

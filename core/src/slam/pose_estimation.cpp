@@ -108,7 +108,7 @@ RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const
   for (int i : best_in) {
     Eigen::Matrix<double, 3, 6> J;
     J.leftCols<3>() = Eigen::Matrix3d::Identity();
-    J.rightCols<3>() = -skew(best_T * src[static_cast<std::size_t>(i)]);
+    J.rightCols<3>() = -skew(src[static_cast<std::size_t>(i)]);
     H += J.transpose() * J;
   }
   best.information = H / sigma2;

@@ -48,8 +48,48 @@ void Tracker::addKeyframe(const RgbdFrame& frame, const Eigen::Isometry3d& pose,
     e.information = info;
     edges_.push_back(e);
   }
+  graph_.addNode(pose);
+  if (!edges_.empty() && edges_.back().to == k.id) {
+    const PoseGraphEdge& e = edges_.back();
+    graph_.addEdge({e.from, e.to, e.from_T_to, e.information, false});
+  }
   keyframes_.push_back(std::move(k));
   ref_ = static_cast<int>(keyframes_.size()) - 1;
+}
+
+bool Tracker::closeLoop() {
+  if (!params_.loop_closure || keyframes_.size() < 2) return false;
+  const Keyframe& cur = keyframes_.back();
+  const Eigen::Vector3d axis = cur.world_T_camera.linear().col(2);
+  std::vector<std::pair<double, int>> cand;
+  for (const Keyframe& k : keyframes_) {
+    if (k.id > cur.id - params_.loop_min_gap) break;
+    const double d = (k.world_T_camera.translation() - cur.world_T_camera.translation()).norm();
+    const double ang = std::acos(std::clamp(axis.dot(k.world_T_camera.linear().col(2)), -1.0, 1.0)) * 180.0 / M_PI;
+    if (d <= params_.loop_radius && ang <= params_.loop_max_angle_deg) cand.emplace_back(d, k.id);
+  }
+  std::sort(cand.begin(), cand.end());
+  if (static_cast<int>(cand.size()) > params_.loop_candidates) cand.resize(static_cast<std::size_t>(params_.loop_candidates));
+  for (const auto& [d, id] : cand) {
+    const Keyframe& old = keyframes_[static_cast<std::size_t>(id)];
+    int m = 0;
+    const RigidEstimate e = estimateAgainst(old, cur.frame, &m);
+    if (!e.ok || static_cast<int>(e.inliers.size()) < params_.loop_min_inliers) continue;
+    // e.T: the current keyframe's pose as the old keyframe's map sees it
+    PoseGraphEdge edge;
+    edge.from = old.id;
+    edge.to = cur.id;
+    edge.type = PoseGraphEdge::Type::LoopClosure;
+    edge.from_T_to = old.world_T_camera.inverse() * e.T;
+    edge.information = e.information;
+    edges_.push_back(edge);
+    graph_.addEdge({edge.from, edge.to, edge.from_T_to, edge.information, true});
+    graph_.optimize(20);
+    for (std::size_t i = 0; i < keyframes_.size(); ++i) keyframes_[i].world_T_camera = graph_.nodes()[i];
+    ++loop_closures_;
+    return true;
+  }
+  return false;
 }
 
 TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom) {
@@ -88,6 +128,10 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
       if ((moved || r.inliers < enough) && frame.validPoints() >= enough) {
         addKeyframe(frame, est.T, PoseGraphEdge::Type::Tracking, est.information);
         r.new_keyframe = true;
+        if (closeLoop()) {
+          world_T_camera_ = keyframes_.back().world_T_camera;
+          r.loop_closed = true;
+        }
       }
       r.state = state_;
       r.world_T_camera = world_T_camera_;

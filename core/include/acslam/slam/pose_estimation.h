@@ -28,9 +28,10 @@ struct RigidEstimate {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // dst <- src
   std::vector<int> inliers;                             // indices into the correspondences
   double rmse = 0.0;                                    // over the inliers, m
-  // Information of T in the tangent space [translation (m), rotation (rad)] of a left
-  // perturbation: sum over inliers of J^T J / sigma^2, J = [I, -[T src]x], sigma^2 = the
-  // inliers' mean squared residual per axis (at least (0.005 m)^2).
+  // Information of T in the tangent space [translation (m), rotation (rad)] of a right
+  // perturbation T * Exp(d) (the pose graph's convention): sum over inliers of J^T J / sigma^2,
+  // J = [I, -[src]x] (the rotation R of d(T Exp(d) src)/dd = R [I, -[src]x] cancels in J^T J),
+  // sigma^2 = the inliers' mean squared residual per axis (at least (0.005 m)^2).
   Matrix6d information = Matrix6d::Zero();
 };
 

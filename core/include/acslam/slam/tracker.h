@@ -6,7 +6,10 @@
 // the frame against the keyframes nearest the odometry-predicted pose and returns to Ok on
 // success. Keyframes are created when the camera has moved enough from the reference or the
 // inliers drop; each new keyframe adds a tracking edge to the pose graph with the information
-// of its estimate. The world frame is the odometry frame of the first frame.
+// of its estimate (the RANSAC information of the new pose, used for the relative edge), and
+// loop closures add edges to older keyframes and re-optimise the graph. Map points are stored
+// in their keyframe's camera frame, so they move with it. The world frame is the odometry
+// frame of the first frame.
 #pragma once
 
 #include <vector>
@@ -15,6 +18,7 @@
 
 #include "acslam/exploration_context.h"
 #include "acslam/slam/pose_estimation.h"
+#include "acslam/slam/pose_graph.h"
 #include "acslam/slam/rgbd_frame.h"
 
 namespace acslam {
@@ -33,6 +37,16 @@ struct TrackerParams {
   // Lost frames with enough features after which tracking re-anchors on the odometry pose with
   // a new keyframe and an odometry edge (ORB-SLAM2 would stay lost); 0 = never.
   int reanchor_after_frames = 50;
+  // Loop closure at each new keyframe: earlier keyframes (at least loop_min_gap keyframes
+  // older) within loop_radius whose optical axes differ by at most loop_max_angle_deg are
+  // matched; at least loop_min_inliers inliers add a loop-closure edge and the pose graph is
+  // optimised (keyframe poses, and so the map points attached to them, move).
+  bool loop_closure = true;
+  int loop_min_gap = 10;
+  double loop_radius = 1.5;
+  double loop_max_angle_deg = 60.0;
+  int loop_min_inliers = 30;
+  int loop_candidates = 3;
 };
 
 struct Keyframe {
@@ -58,6 +72,7 @@ struct TrackResult {
   bool new_keyframe = false;
   bool relocalized = false;
   bool became_lost = false;
+  bool loop_closed = false;
 };
 
 class Tracker {
@@ -74,12 +89,16 @@ class Tracker {
   const std::vector<PoseGraphEdge>& edges() const { return edges_; }
   int lostEvents() const { return lost_events_; }
   int relocalizations() const { return relocalizations_; }
+  int loopClosures() const { return loop_closures_; }
+  const PoseGraph& graph() const { return graph_; }
 
  private:
   // Matches `frame` to keyframe k and estimates world_T_camera; ok with enough inliers.
   RigidEstimate estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches) const;
   bool plausible(const Eigen::Isometry3d& est, const Eigen::Isometry3d& predicted) const;
   void addKeyframe(const RgbdFrame& frame, const Eigen::Isometry3d& pose, PoseGraphEdge::Type type, const Matrix6d& info);
+  // Tries to close a loop from the newest keyframe; true if the graph was optimised.
+  bool closeLoop();
 
   PinholeCamera camera_;
   TrackerParams params_;
@@ -90,7 +109,8 @@ class Tracker {
   std::vector<Keyframe> keyframes_;
   std::vector<PoseGraphEdge> edges_;
   int ref_ = -1;
-  int lost_events_ = 0, relocalizations_ = 0, lost_frames_ = 0;
+  int lost_events_ = 0, relocalizations_ = 0, lost_frames_ = 0, loop_closures_ = 0;
+  PoseGraph graph_;
 };
 
 }  // namespace acslam

@@ -14,6 +14,7 @@
 //     - {name: uav_0, type: uav, pose: [x, y, yaw], altitude: 5.0}
 //
 // Robots may also carry `camera: {...}` and `laser: {...}` blocks (see CameraSpec, LaserSpec).
+// A top-level `camera: {...}` block sets the defaults of every robot's camera.
 // Errors (unknown keys, types, ranges, robots inside solids) are acslam::WorldError naming the
 // file, the key and the value.
 #pragma once
@@ -56,6 +57,9 @@ struct CameraSpec {
   double mount_height = 0.3;  // m above the ground robot's base (UAV: ignored, camera at altitude)
   double pitch_deg = 0.0;     // 0 = level, -90 = looking straight down
   double rate_hz = 10.0;
+  // Depth noise: Gaussian with standard deviation depth_noise * z^2 (a Kinect-like model; 0.0012
+  // gives 5 mm at 2 m and 19 mm at 4 m); 0 = exact depth.
+  double depth_noise = 0.0;
   double fx() const;
   double fy() const { return fx(); }
   // Principal point in the OpenCV / ROS convention (pixel centres at integer coordinates): the
