@@ -41,6 +41,7 @@ add_library(acslam_core
   core/src/config.cpp
   core/src/mapping/grid_merge.cpp
   core/src/mapping/octo_mapper.cpp
+  core/src/slam/agent_slam.cpp
   core/src/slam/pose_estimation.cpp
   core/src/slam/pose_graph.cpp
   core/src/slam/rgbd_frame.cpp

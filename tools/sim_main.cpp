@@ -18,8 +18,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "acslam/errors.h"
+#include "acslam/map_tools.h"
 #include "acslam/sim/simulator.h"
+#include "acslam/mapping/grid_merge.h"
 #include "acslam/sim/visualize.h"
+#include "acslam/slam/agent_slam.h"
 
 namespace {
 
@@ -260,6 +263,166 @@ int cmdBench(const std::vector<std::string>& args) {
   return 0;
 }
 
+
+acslam::PinholeCamera pinholeOf(const acslam::sim::CameraSpec& s) {
+  acslam::PinholeCamera c;
+  c.fx = s.fx();
+  c.fy = s.fy();
+  c.cx = s.cx();
+  c.cy = s.cy();
+  c.width = s.width;
+  c.height = s.height;
+  c.min_depth = s.min_range;
+  c.max_depth = s.max_range;
+  return c;
+}
+
+Eigen::Isometry3d isoOf(double x, double y, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, 0);
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+// SLAM benchmark: every agent runs AgentSlam (with loop closure) and a twin without loop
+// closure on the same frames; ATE against the true trajectory in each agent's start frame.
+int cmdBenchSlam(const std::vector<std::string>& args) {
+  RunOptions o = parseRun(args, true);
+  const int slam_every = 2;  // SLAM at 5 Hz on the 10 Hz camera
+  auto world = acslam::sim::openWorld(o.world);
+  for (auto& r : world->spec.robots) {
+    r.camera.depth_noise = 0.0012;
+    if (r.type == AgentType::Uav) r.camera.max_range = 8.0;  // from 5 m the floor is beyond 5 m
+  }
+  acslam::sim::Simulator sim(*world, {0.01, o.seed});
+  ScriptedDriver driver(sim, o);
+  struct Agent {
+    std::unique_ptr<acslam::AgentSlam> lc, nolc;
+    std::vector<double> err_lc, err_nolc;
+    long frames = 0;
+    double nolc_s = 0;
+  };
+  std::vector<Agent> agents(sim.agents());
+  for (std::size_t i = 0; i < sim.agents(); ++i) {
+    const auto& r = sim.robot(i);
+    acslam::AgentSlamParams p;
+    p.orb.features = 300;
+    p.tracker.reanchor_after_frames = 25;  // 5 s of LOST at 5 Hz
+    if (r.type == AgentType::Uav) {
+      p.mapper.z_min = 1.0;
+      p.mapper.z_max = 100.0;
+      p.mapper.max_range = 8.0;
+      p.mapper.resolution = 0.10;  // as the authors' octomap_server; the UAV's rays are long
+    }
+    const Eigen::Isometry3d base_T_cam =
+        acslam::sim::CameraPose{0, 0, r.type == AgentType::Ground ? r.camera.mount_height : 0.0, 0, r.camera.pitch_deg * M_PI / 180}
+            .toIsometry();
+    agents[i].lc = std::make_unique<acslam::AgentSlam>(pinholeOf(r.camera), base_T_cam, p);
+    p.tracker.loop_closure = false;
+    agents[i].nolc = std::make_unique<acslam::AgentSlam>(pinholeOf(r.camera), base_T_cam, p);
+  }
+  sim.onCamera([&](std::size_t i, const acslam::sim::CameraFrame& f) {
+    Agent& a = agents[i];
+    if (a.frames++ % slam_every != 0) return;
+    const auto& r = sim.robot(i);
+    acslam::Pose2D odom = sim.odometry(i);
+    const acslam::Pose2D* prior = &odom;
+    a.lc->process(f.intensity, f.depth, f.stamp, prior);
+    const auto t = Clock::now();
+    a.nolc->process(f.intensity, f.depth, f.stamp, prior);
+    a.nolc_s += std::chrono::duration<double>(Clock::now() - t).count();
+    // truth in the agent's start frame (metrics only)
+    const auto s = sim.truth(i);
+    const Eigen::Isometry3d truth = isoOf(r.pose.x, r.pose.y, r.pose.yaw).inverse() * isoOf(s.x, s.y, s.yaw);
+    const auto e_lc = a.lc->basePose(), e_no = a.nolc->basePose();
+    a.err_lc.push_back(std::hypot(e_lc.x - truth.translation().x(), e_lc.y - truth.translation().y()));
+    a.err_nolc.push_back(std::hypot(e_no.x - truth.translation().x(), e_no.y - truth.translation().y()));
+  });
+  std::cerr << "bench slam: " << world->spec.name << ", " << sim.agents() << " agents, " << o.duration << " s" << std::endl;
+  const auto t0 = Clock::now();
+  const long steps = std::lround(o.duration / sim.stepSize());
+  for (long k = 1; k <= steps; ++k) {
+    driver.update(o.uav_speed);
+    sim.step();
+    if (k % 100 == 0)
+      for (auto& a : agents) a.lc->updateGrid();
+    if (k % std::max(1L, steps / 20) == 0)
+      std::cerr << "  t = " << std::fixed << std::setprecision(0) << sim.time() << " s (" << std::setprecision(1)
+                << std::chrono::duration<double>(Clock::now() - t0).count() << " s wall)" << std::endl;
+  }
+  double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  double twin = 0;
+  for (auto& a : agents) twin += a.nolc_s;
+  wall -= twin;  // the no-loop-closure twins are for the comparison only
+  // merged map in robot_0's frame from the known initial relative poses
+  std::vector<acslam::GridInFrame> grids;
+  const auto& r0 = sim.robot(0).pose;
+  for (std::size_t i = 0; i < sim.agents(); ++i) {
+    agents[i].lc->updateGrid();
+    const auto& ri = sim.robot(i).pose;
+    const Eigen::Isometry3d rel = isoOf(r0.x, r0.y, r0.yaw).inverse() * isoOf(ri.x, ri.y, ri.yaw);
+    grids.push_back({&agents[i].lc->grid(), {rel.translation().x(), rel.translation().y(),
+                                             std::atan2(rel.linear()(1, 0), rel.linear()(0, 0))}});
+  }
+  const acslam::GridMap merged = acslam::mergeGrids(grids);
+  // agreement with the ground truth (known cells only), and coverage of the reachable floor
+  long agree = 0, known = 0, free_seen = 0;
+  const auto& gt = world->ground_truth;
+  for (int y = 0; y < merged.height(); ++y)
+    for (int x = 0; x < merged.width(); ++x) {
+      const int8_t v = merged.at(x, y);
+      if (v < 0) continue;
+      const acslam::Point2D p = merged.cellCenter(x, y);
+      const double c = std::cos(r0.yaw), s = std::sin(r0.yaw);
+      acslam::Cell g;
+      if (!gt.worldToCell({r0.x + c * p.x - s * p.y, r0.y + s * p.x + c * p.y}, &g)) continue;
+      const int8_t t = gt.at(g);
+      if (t < 0) continue;
+      ++known;
+      agree += (v >= 65) == (t >= 65);
+      free_seen += v == 0 && t == 0;
+    }
+  const double coverage = 100.0 * free_seen * merged.cellArea() / world->free_area_m2;
+  std::ostringstream js;
+  js << std::fixed << std::setprecision(4);
+  std::cout << std::fixed << std::setprecision(3);
+  std::cout << "world " << world->spec.name << ", " << o.duration << " s, SLAM at " << 10.0 / slam_every
+            << " Hz, 300 ORB features, depth noise 0.0012 z^2\n";
+  std::string ate = "[", ate_no = "[", lcs = "[", lost = "[";
+  for (std::size_t i = 0; i < sim.agents(); ++i) {
+    auto rmse = [](const std::vector<double>& e) {
+      double s = 0;
+      for (double x : e) s += x * x;
+      return e.empty() ? 0.0 : std::sqrt(s / e.size());
+    };
+    const auto& a = agents[i];
+    const auto& tm = a.lc->timing();
+    const double r_lc = rmse(a.err_lc), r_no = rmse(a.err_nolc);
+    std::cout << "  " << sim.robot(i).name << ": ATE RMSE " << r_lc << " m (no loop closure " << r_no << " m), "
+              << a.lc->tracker().loopClosures() << " loop closures, " << a.lc->tracker().lostEvents() << " LOST events, "
+              << a.lc->tracker().keyframes().size() << " keyframes, D-opt " << std::setprecision(6) << a.lc->dOptimality()
+              << std::setprecision(3) << "; per frame: tracking " << 1000 * tm.tracking_s / std::max(1L, tm.frames)
+              << " ms, mapping " << 1000 * tm.mapping_s / std::max(1L, tm.frames) << " ms (" << tm.rebuilds
+              << " rebuilds), projection " << 1000 * tm.projection_s / std::max(1L, tm.projections) << " ms per update\n";
+    const std::string sep = i ? ", " : "";
+    ate += sep + std::to_string(r_lc);
+    ate_no += sep + std::to_string(r_no);
+    lcs += sep + std::to_string(a.lc->tracker().loopClosures());
+    lost += sep + std::to_string(a.lc->tracker().lostEvents());
+  }
+  std::cout << "merged map: " << std::setprecision(1) << coverage << " % of the free floor seen, "
+            << (known ? 100.0 * agree / known : 0.0) << " % of known cells agree with the ground truth\n";
+  std::cout << "wall " << std::setprecision(2) << wall << " s (sim + SLAM + mapping), real-time factor " << o.duration / wall
+            << "; peak RSS " << peakRssMb() << " MB\n";
+  cv::imwrite(o.out + "/merged_map.png", acslam::renderMap(merged, 2));
+  std::cout << "BENCH {\"bench\": \"slam\", \"world\": \"" << jsonEscape(world->spec.name) << "\", \"sim_s\": "
+            << o.duration << ", \"wall_s\": " << wall << ", \"rtf\": " << o.duration / wall << ", \"ate_rmse_m\": " << ate
+            << "], \"ate_rmse_no_lc_m\": " << ate_no << "], \"loop_closures\": " << lcs << "], \"lost_events\": " << lost
+            << "], \"coverage_pct\": " << coverage << ", \"agreement_pct\": " << (known ? 100.0 * agree / known : 0.0)
+            << ", \"peak_rss_mb\": " << peakRssMb() << "}" << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -270,6 +433,14 @@ int main(int argc, char** argv) {
     if (cmd == "world-info") return cmdWorldInfo(args);
     if (cmd == "run") return cmdRun(args);
     if (cmd == "bench") return cmdBench(args);
+    if (cmd == "bench-slam") {
+      makeDirs("results/bench_slam");
+      std::vector<std::string> a = args;
+      bool has_out = false;
+      for (const auto& x : a) has_out |= x == "--out";
+      if (!has_out) a.insert(a.end(), {"--out", "results/bench_slam"});
+      return cmdBenchSlam(a);
+    }
     std::cerr << "usage: acslam_sim world-info WORLD.yaml | run --world W [--duration S] [--seed N] [--out DIR] | "
                  "bench --world W [--duration S] [--seed N]\n";
     return 2;

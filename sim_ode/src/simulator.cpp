@@ -42,27 +42,26 @@ void Simulator::step() {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const BodyState s = physics_->state(i);
     const BodyState& p = last_[i];
-    if (robots_[i].type == AgentType::Ground) {
-      // True increments in the robot frame of the previous step.
+    {
+      // Odometry: wheel encoders for ground robots, the flight controller's estimate for UAVs,
+      // both modelled the same way: the true forward, lateral and turning increments of the
+      // step (in the robot frame of the previous step) with Gaussian noise growing with
+      // distance and angle.
       const double dx = s.x - p.x, dy = s.y - p.y;
       const double d = dx * std::cos(p.yaw) + dy * std::sin(p.yaw);
+      const double lat = -dx * std::sin(p.yaw) + dy * std::cos(p.yaw);
       const double dth = wrap(s.yaw - p.yaw);
       std::normal_distribution<double> n01(0.0, 1.0);
       const double dn = d + noise.per_m * std::sqrt(std::fabs(d)) * n01(rng_[i]);
+      const double ln = lat + noise.per_m * std::sqrt(std::fabs(lat)) * n01(rng_[i]);
       const double thn = dth + noise.per_rad * std::sqrt(std::fabs(dth)) * n01(rng_[i]);
       // The body moves along its heading at the start of the step (the velocity is set then),
       // so integrate the translation with the previous heading, then the rotation.
       Pose2D& o = odom_[i];
-      o.x += dn * std::cos(o.yaw);
-      o.y += dn * std::sin(o.yaw);
+      o.x += dn * std::cos(o.yaw) - ln * std::sin(o.yaw);
+      o.y += dn * std::sin(o.yaw) + ln * std::cos(o.yaw);
       o.yaw = wrap(o.yaw + thn);
-      odom_dist_[i] += std::fabs(dn);
-    } else {
-      const Pose2D& spawn = robots_[i].pose;
-      const double c = std::cos(spawn.yaw), sn = std::sin(spawn.yaw);
-      odom_[i] = {c * (s.x - spawn.x) + sn * (s.y - spawn.y), -sn * (s.x - spawn.x) + c * (s.y - spawn.y),
-                  wrap(s.yaw - spawn.yaw)};
-      odom_dist_[i] += std::hypot(s.x - p.x, s.y - p.y);
+      odom_dist_[i] += std::hypot(dn, ln);
     }
     last_[i] = s;
     if (step_count_ % 10 == 0) traj_[i].push_back({time_, s.x, s.y, s.yaw});

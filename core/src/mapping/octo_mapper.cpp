@@ -31,7 +31,10 @@ int8_t OctoMapper::columnValue(double x, double y) const {
   const double res = params_.resolution;
   // voxel centres inside the band
   const double z0 = (std::floor(params_.z_min / res) + 0.5) * res;
-  for (double z = z0 < params_.z_min ? z0 + res : z0; z <= params_.z_max; z += res) {
+  double mx, my, mz;
+  tree_->getMetricMax(mx, my, mz);  // nothing is mapped above the tree's top
+  const double z_top = std::min(params_.z_max, mz);
+  for (double z = z0 < params_.z_min ? z0 + res : z0; z <= z_top; z += res) {
     const octomap::OcTreeNode* n = tree_->search(x, y, z);
     if (!n) continue;
     if (tree_->isNodeOccupied(n)) return GridMap::kOccupied;

@@ -51,8 +51,8 @@ class Simulator {
   void step();
   void runFor(double seconds);
 
-  // Wheel odometry in the robot's odom frame (identity at spawn); UAVs report their true pose
-  // relative to the spawn pose (they have no wheels).
+  // Odometry in the robot's odom frame (identity at spawn): wheel odometry for ground robots,
+  // the flight controller's estimate for UAVs, with the world's odometry noise.
   Pose2D odometry(std::size_t agent) const { return odom_.at(agent); }
   double odometryDistance(std::size_t agent) const { return odom_dist_.at(agent); }
   // Ground truth, for metrics and tests only.

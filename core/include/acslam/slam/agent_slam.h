@@ -1,0 +1,68 @@
+// AgentSlam: one agent's visual SLAM and mapping, the way the paper runs ORB-SLAM2 plus
+// octomap_server per robot. Each RGB-D frame is tracked (Tracker); every new keyframe inserts
+// its map points (the paper's mode) or a subsampled dense depth image (option) into the
+// agent's OctoMap, from the keyframe's camera centre; the 2D grid is projected in the agent's
+// height band. After a loop closure moves the keyframes, the OctoMap is rebuilt from all
+// keyframes at their corrected poses (the map then follows the poses exactly); rebuilds are
+// spaced by rebuild_min_interval, keyframes in between are inserted at their current poses. Frames: the world is the agent's odometry
+// frame at start; base_T_camera is the camera mounting.
+#pragma once
+
+#include <memory>
+
+#include "acslam/mapping/octo_mapper.h"
+#include "acslam/slam/tracker.h"
+
+namespace acslam {
+
+struct AgentSlamParams {
+  OrbParams orb;
+  TrackerParams tracker;
+  OctoMapperParams mapper;
+  bool dense = false;   // insert dense depth instead of ORB map points
+  int dense_step = 8;   // pixel step of the dense subsampling
+  // After a loop closure the map is rebuilt at the next keyframe at least this long (s of
+  // frame stamps) after the previous rebuild: bursts of closures cost one rebuild.
+  double rebuild_min_interval = 10.0;
+};
+
+struct AgentSlamTiming {
+  double tracking_s = 0, mapping_s = 0, projection_s = 0;
+  long frames = 0, keyframes = 0, projections = 0, rebuilds = 0;
+};
+
+class AgentSlam {
+ public:
+  AgentSlam(const PinholeCamera& camera, const Eigen::Isometry3d& base_T_camera, const AgentSlamParams& params = {});
+
+  // odom_base: the base pose from wheel odometry (nullptr: none, e.g. a UAV without odometry).
+  TrackResult process(const cv::Mat& gray, const cv::Mat& depth, double stamp, const Pose2D* odom_base);
+  // Projects the changed columns to the grid (call at the rate the grid is needed).
+  std::size_t updateGrid();
+  const GridMap& grid() const { return mapper_.grid(); }
+
+  const Tracker& tracker() const { return tracker_; }
+  Pose2D basePose() const;  // SLAM estimate of the base in the world frame
+  // Mean edge D-optimality of the pose graph (higher = more uncertain); 0 without edges.
+  double dOptimality() const;
+  // Marginal covariance of the newest keyframe.
+  Matrix6d latestCovariance() const;
+  const AgentSlamTiming& timing() const { return timing_; }
+
+ private:
+  void insertKeyframe(const Keyframe& k);
+
+  PinholeCamera camera_;
+  Eigen::Isometry3d base_T_camera_;
+  AgentSlamParams params_;
+  OrbExtractor orb_;
+  Tracker tracker_;
+  OctoMapper mapper_;
+  cv::Mat last_depth_;
+  std::vector<cv::Mat> kf_depth_;  // dense mode: the keyframes' depth images
+  AgentSlamTiming timing_;
+  bool rebuild_pending_ = false;
+  double last_rebuild_ = -1e9;
+};
+
+}  // namespace acslam

@@ -1,0 +1,91 @@
+#include "acslam/slam/agent_slam.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace acslam {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+Eigen::Isometry3d baseIsometry(const Pose2D& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(p.x, p.y, 0);
+  T.linear() = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+}  // namespace
+
+AgentSlam::AgentSlam(const PinholeCamera& camera, const Eigen::Isometry3d& base_T_camera, const AgentSlamParams& params)
+    : camera_(camera), base_T_camera_(base_T_camera), params_(params), orb_(params.orb), tracker_(camera, params.tracker),
+      mapper_(params.mapper) {}
+
+void AgentSlam::insertKeyframe(const Keyframe& k) {
+  std::vector<Eigen::Vector3d> pts;
+  if (params_.dense && static_cast<std::size_t>(k.id) < kf_depth_.size()) {
+    const cv::Mat& d = kf_depth_[static_cast<std::size_t>(k.id)];
+    for (int v = params_.dense_step / 2; v < d.rows; v += params_.dense_step)
+      for (int u = params_.dense_step / 2; u < d.cols; u += params_.dense_step) {
+        const float z = d.at<float>(v, u);
+        if (z >= camera_.min_depth && z <= camera_.max_depth) pts.push_back(k.world_T_camera * camera_.backProject(u, v, z));
+      }
+  } else {
+    for (const auto& p : k.frame.points)
+      if (p.z() > 0.0) pts.push_back(k.world_T_camera * p);
+  }
+  mapper_.insert(pts, k.world_T_camera.translation());
+}
+
+TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double stamp, const Pose2D* odom_base) {
+  auto t0 = Clock::now();
+  const RgbdFrame f = orb_.extract(gray, depth, camera_, stamp);
+  Eigen::Isometry3d odom_T_cam;
+  if (odom_base) odom_T_cam = baseIsometry(*odom_base) * base_T_camera_;
+  const TrackResult r = tracker_.track(f, odom_base ? &odom_T_cam : nullptr);
+  timing_.tracking_s += since(t0);
+  ++timing_.frames;
+  if (r.new_keyframe) {
+    t0 = Clock::now();
+    if (params_.dense) kf_depth_.push_back(depth.clone());
+    ++timing_.keyframes;
+    rebuild_pending_ |= r.loop_closed;
+    if (rebuild_pending_ && stamp - last_rebuild_ >= params_.rebuild_min_interval) {
+      mapper_.clear();
+      for (const Keyframe& k : tracker_.keyframes()) insertKeyframe(k);
+      ++timing_.rebuilds;
+      rebuild_pending_ = false;
+      last_rebuild_ = stamp;
+    } else {
+      insertKeyframe(tracker_.keyframes().back());
+    }
+    timing_.mapping_s += since(t0);
+  }
+  return r;
+}
+
+std::size_t AgentSlam::updateGrid() {
+  const auto t0 = Clock::now();
+  const std::size_t n = mapper_.updateGrid();
+  timing_.projection_s += since(t0);
+  ++timing_.projections;
+  return n;
+}
+
+Pose2D AgentSlam::basePose() const {
+  const Eigen::Isometry3d b = tracker_.pose() * base_T_camera_.inverse();
+  const Eigen::Vector3d x = b.linear().col(0);
+  return {b.translation().x(), b.translation().y(), std::atan2(x.y(), x.x())};
+}
+
+double AgentSlam::dOptimality() const {
+  std::vector<Matrix6d> infos;
+  for (const auto& e : tracker_.edges()) infos.push_back(e.information);
+  return meanEdgeDOptimality(infos);
+}
+
+Matrix6d AgentSlam::latestCovariance() const {
+  const int n = static_cast<int>(tracker_.graph().nodeCount());
+  return n > 1 ? tracker_.graph().marginalCovariance(n - 1) : Matrix6d::Zero();
+}
+
+}  // namespace acslam
