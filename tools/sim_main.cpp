@@ -9,11 +9,13 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <opencv2/features2d.hpp>
+#include <yaml-cpp/yaml.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -284,10 +286,38 @@ Eigen::Isometry3d isoOf(double x, double y, double yaw) {
   return T;
 }
 
+// A scripted tour (worlds/routes/*.yaml): waypoints per robot, followed by pure pursuit on the
+// true pose -- the experimenter's script, not the SLAM.
+std::map<std::string, std::vector<acslam::Point2D>> loadRoute(const std::string& path) {
+  std::map<std::string, std::vector<acslam::Point2D>> out;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw UsageError("--route " + path + ": " + e.what());
+  }
+  if (!root["robots"] || !root["robots"].IsMap()) throw UsageError("--route " + path + ": missing key 'robots'");
+  for (const auto& kv : root["robots"]) {
+    std::vector<acslam::Point2D> pts;
+    for (const auto& p : kv.second) {
+      if (!p.IsSequence() || p.size() != 2) throw UsageError("--route " + path + ": waypoints must be [x, y]");
+      pts.push_back({p[0].as<double>(), p[1].as<double>()});
+    }
+    out[kv.first.as<std::string>()] = pts;
+  }
+  return out;
+}
+
 // SLAM benchmark: every agent runs AgentSlam (with loop closure) and a twin without loop
 // closure on the same frames; ATE against the true trajectory in each agent's start frame.
 int cmdBenchSlam(const std::vector<std::string>& args) {
-  RunOptions o = parseRun(args, true);
+  std::string route_file;
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
+    else rest.push_back(args[i]);
+  }
+  RunOptions o = parseRun(rest, true);
   const int slam_every = 2;  // SLAM at 5 Hz on the 10 Hz camera
   auto world = acslam::sim::openWorld(o.world);
   for (auto& r : world->spec.robots) {
@@ -296,6 +326,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   }
   acslam::sim::Simulator sim(*world, {0.01, o.seed});
   ScriptedDriver driver(sim, o);
+  std::map<std::string, std::vector<acslam::Point2D>> route;
+  if (!route_file.empty()) route = loadRoute(route_file);
+  std::vector<std::size_t> route_next(sim.agents(), 0);
   struct Agent {
     std::unique_ptr<acslam::AgentSlam> lc, nolc;
     std::vector<double> err_lc, err_nolc;
@@ -343,6 +376,20 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   const long steps = std::lround(o.duration / sim.stepSize());
   for (long k = 1; k <= steps; ++k) {
     driver.update(o.uav_speed);
+    for (std::size_t i = 0; i < sim.agents(); ++i) {  // tour robots override the wandering
+      const auto it = route.find(sim.robot(i).name);
+      if (it == route.end() || sim.robot(i).type != AgentType::Ground) continue;
+      const auto& wp = it->second;
+      const auto s = sim.truth(i);
+      while (route_next[i] < wp.size() && std::hypot(wp[route_next[i]].x - s.x, wp[route_next[i]].y - s.y) < 0.15)
+        ++route_next[i];
+      if (route_next[i] >= wp.size()) {
+        sim.setCommand(i, 0.0, 0.0);
+        continue;
+      }
+      const double err = std::remainder(std::atan2(wp[route_next[i]].y - s.y, wp[route_next[i]].x - s.x) - s.yaw, 2 * M_PI);
+      sim.setCommand(i, std::fabs(err) < 0.3 ? 0.4 : 0.0, std::clamp(2.0 * err, -1.0, 1.0));
+    }
     sim.step();
     if (k % 100 == 0)
       for (auto& a : agents) a.lc->updateGrid();
@@ -386,6 +433,11 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::ostringstream js;
   js << std::fixed << std::setprecision(4);
   std::cout << std::fixed << std::setprecision(3);
+  for (std::size_t i = 0; i < sim.agents(); ++i) {
+    const auto it = route.find(sim.robot(i).name);
+    if (it != route.end())
+      std::cout << "  " << sim.robot(i).name << " tour: " << route_next[i] << " of " << it->second.size() << " waypoints\n";
+  }
   std::cout << "world " << world->spec.name << ", " << o.duration << " s, SLAM at " << 10.0 / slam_every
             << " Hz, 300 ORB features, depth noise 0.0012 z^2\n";
   std::string ate = "[", ate_no = "[", lcs = "[", lost = "[";
@@ -426,6 +478,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One thread: the benchmarks measure one core, and OpenCV's worker pool only adds overhead
+  // on 160 x 120 images.
+  cv::setNumThreads(0);
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::string cmd = args.empty() ? "" : args[0];
   if (!args.empty()) args.erase(args.begin());

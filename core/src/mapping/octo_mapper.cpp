@@ -26,14 +26,11 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
                           params_.max_range, /*lazy_eval=*/false, /*discretize=*/true);
 }
 
-int8_t OctoMapper::columnValue(double x, double y) const {
+int8_t OctoMapper::columnValue(double x, double y, double z_top) const {
   bool free = false;
   const double res = params_.resolution;
   // voxel centres inside the band
   const double z0 = (std::floor(params_.z_min / res) + 0.5) * res;
-  double mx, my, mz;
-  tree_->getMetricMax(mx, my, mz);  // nothing is mapped above the tree's top
-  const double z_top = std::min(params_.z_max, mz);
   for (double z = z0 < params_.z_min ? z0 + res : z0; z <= z_top; z += res) {
     const octomap::OcTreeNode* n = tree_->search(x, y, z);
     if (!n) continue;
@@ -76,12 +73,16 @@ std::size_t OctoMapper::updateGrid() {
   std::set<std::pair<octomap::key_type, octomap::key_type>> columns;
   for (auto it = tree_->changedKeysBegin(); it != tree_->changedKeysEnd(); ++it) columns.insert({it->first[0], it->first[1]});
   tree_->resetChangeDetection();
+  if (columns.empty()) return 0;
+  double mx, my, mz;
+  tree_->getMetricMax(mx, my, mz);  // nothing is mapped above the tree's top (a full traversal: once)
+  const double z_top = std::min(params_.z_max, mz);
   for (const auto& [kx, ky] : columns) {
     const double x = tree_->keyToCoord(kx), y = tree_->keyToCoord(ky);
     ensureCovers(x, y);
     Cell c;
     if (!grid_.worldToCell({x, y}, &c)) continue;
-    grid_.set(c, columnValue(x, y));
+    grid_.set(c, columnValue(x, y, z_top));
   }
   return columns.size();
 }

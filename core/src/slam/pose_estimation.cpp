@@ -59,7 +59,10 @@ RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const
   std::uniform_int_distribution<int> pick(0, n - 1);
   std::vector<int> best_in;
   Eigen::Isometry3d best_T = Eigen::Isometry3d::Identity();
-  for (int it = 0; it < p.iterations; ++it) {
+  // Adaptive number of iterations: stop once a sample of 3 inliers has been drawn with 99 %
+  // probability for the best inlier ratio so far (at most p.iterations).
+  int needed = p.iterations;
+  for (int it = 0; it < needed; ++it) {
     const int a = pick(rng), b = pick(rng), c = pick(rng);
     if (a == b || b == c || a == c) continue;
     Eigen::Isometry3d T;
@@ -69,7 +72,10 @@ RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const
     if (in.size() > best_in.size()) {
       best_in = std::move(in);
       best_T = T;
-      if (static_cast<int>(best_in.size()) > 0.8 * n) break;
+      const double w = static_cast<double>(best_in.size()) / n;
+      const double miss = 1.0 - w * w * w;
+      if (miss <= 1e-9) break;
+      needed = std::min(p.iterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))) + 1);
     }
   }
   if (static_cast<int>(best_in.size()) < std::max(3, p.min_inliers)) {

@@ -13,8 +13,28 @@ double angleOf(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); 
 
 Tracker::Tracker(const PinholeCamera& camera, const TrackerParams& params) : camera_(camera), params_(params) {}
 
-RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches) const {
-  const auto pairs = matchOrb(k.frame.descriptors, frame.descriptors, params_.match_ratio, params_.match_max_distance);
+RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches,
+                                       const Eigen::Isometry3d* predicted) const {
+  std::vector<std::pair<int, int>> pairs;
+  if (predicted && params_.guided_matching) {
+    // where the keyframe's points should appear in the current image
+    const Eigen::Isometry3d cur_T_kf = predicted->inverse() * k.world_T_camera;
+    std::vector<cv::Point2f> proj(k.frame.points.size(), cv::Point2f(-1, -1));
+    for (std::size_t i = 0; i < proj.size(); ++i) {
+      if (!k.frame.hasDepth(i)) continue;
+      const Eigen::Vector3d p = cur_T_kf * k.frame.points[i];
+      if (p.z() < 0.05) continue;
+      const double u = camera_.fx * p.x() / p.z() + camera_.cx, v = camera_.fy * p.y() / p.z() + camera_.cy;
+      if (u < -params_.guided_radius || v < -params_.guided_radius || u > camera_.width + params_.guided_radius ||
+          v > camera_.height + params_.guided_radius)
+        continue;
+      proj[i] = cv::Point2f(static_cast<float>(std::max(0.0, u)), static_cast<float>(std::max(0.0, v)));
+    }
+    pairs = matchOrbGuided(k.frame.descriptors, proj, frame.descriptors, frame.keypoints, params_.guided_radius,
+                           params_.match_ratio, params_.match_max_distance);
+    if (static_cast<int>(pairs.size()) < 2 * params_.min_inliers) pairs.clear();
+  }
+  if (pairs.empty()) pairs = matchOrb(k.frame.descriptors, frame.descriptors, params_.match_ratio, params_.match_max_distance);
   std::vector<Eigen::Vector3d> src, dst;
   for (const auto& [ik, ic] : pairs) {
     if (!k.frame.hasDepth(static_cast<std::size_t>(ik)) || !frame.hasDepth(static_cast<std::size_t>(ic))) continue;
@@ -118,7 +138,7 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
 
   if (state_ == SlamState::Ok) {
     const Keyframe& ref = keyframes_[static_cast<std::size_t>(ref_)];
-    RigidEstimate est = estimateAgainst(ref, frame, &r.matches);
+    RigidEstimate est = estimateAgainst(ref, frame, &r.matches, &predicted);
     r.inliers = static_cast<int>(est.inliers.size());
     if (est.ok && (!odom || plausible(est.T, predicted))) {
       world_T_camera_ = est.T;
@@ -143,8 +163,10 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
     r.became_lost = true;
   }
 
-  // Lost: relocalize against the keyframes nearest the predicted pose.
-  std::vector<int> order(keyframes_.size());
+  // Lost: relocalize against the keyframes nearest the predicted pose (every reloc_every-th
+  // frame: brute-force matching against several keyframes is the costliest step).
+  const bool try_reloc = r.became_lost || params_.reloc_every <= 1 || lost_frames_ % params_.reloc_every == 0;
+  std::vector<int> order(try_reloc ? keyframes_.size() : 0);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     return (keyframes_[static_cast<std::size_t>(a)].world_T_camera.translation() - predicted.translation()).norm() <

@@ -48,7 +48,7 @@ class OctoMapper {
 
  private:
   void ensureCovers(double x, double y);
-  int8_t columnValue(double x, double y) const;
+  int8_t columnValue(double x, double y, double z_top) const;
 
   OctoMapperParams params_;
   std::unique_ptr<octomap::OcTree> tree_;

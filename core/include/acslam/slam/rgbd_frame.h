@@ -2,6 +2,7 @@
 // Works on any RGB-D frames (gray image + metric depth); nothing here knows the simulator.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,6 +46,16 @@ class OrbExtractor {
  private:
   cv::Ptr<cv::ORB> orb_;
 };
+
+// Hamming distance of two 32-byte ORB descriptors.
+int hamming32(const uint8_t* a, const uint8_t* b);
+
+// Guided matching: each keypoint of `a` with a predicted pixel position (predicted[i].x >= 0)
+// is compared only with the keypoints of `b` within `radius` pixels of it; ratio test and
+// distance cap as matchOrb. Returns pairs (index in a, index in b), one per b keypoint at most.
+std::vector<std::pair<int, int>> matchOrbGuided(const cv::Mat& a, const std::vector<cv::Point2f>& predicted,
+                                                const cv::Mat& b, const std::vector<cv::KeyPoint>& b_keypoints,
+                                                double radius = 20.0, double ratio = 0.8, int max_distance = 64);
 
 // Brute-force Hamming matching with Lowe's ratio test and a distance cap: returns pairs
 // (index in a, index in b).

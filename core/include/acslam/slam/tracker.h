@@ -32,8 +32,13 @@ struct TrackerParams {
   double kf_rotation_deg = 15.0;
   int reloc_candidates = 8;        // keyframes tried, nearest to the predicted pose first
   int reloc_min_inliers = 25;
+  int reloc_every = 3;             // while Lost, try relocalization on every n-th frame
   double max_jump = 0.5;           // m: an estimate this far from the odometry prediction is rejected
   double max_jump_deg = 30.0;
+  // Tracking matches guided by the predicted pose (search radius in pixels); brute force is
+  // used when that finds too few matches, and always for relocalization and loop closure.
+  bool guided_matching = true;
+  double guided_radius = 20.0;
   // Lost frames with enough features after which tracking re-anchors on the odometry pose with
   // a new keyframe and an odometry edge (ORB-SLAM2 would stay lost); 0 = never.
   int reanchor_after_frames = 50;
@@ -45,7 +50,7 @@ struct TrackerParams {
   int loop_min_gap = 10;
   double loop_radius = 1.5;
   double loop_max_angle_deg = 60.0;
-  int loop_min_inliers = 30;
+  int loop_min_inliers = 20;
   int loop_candidates = 3;
 };
 
@@ -94,7 +99,8 @@ class Tracker {
 
  private:
   // Matches `frame` to keyframe k and estimates world_T_camera; ok with enough inliers.
-  RigidEstimate estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches) const;
+  RigidEstimate estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches,
+                                const Eigen::Isometry3d* predicted = nullptr) const;
   bool plausible(const Eigen::Isometry3d& est, const Eigen::Isometry3d& predicted) const;
   void addKeyframe(const RgbdFrame& frame, const Eigen::Isometry3d& pose, PoseGraphEdge::Type type, const Matrix6d& info);
   // Tries to close a loop from the newest keyframe; true if the graph was optimised.
