@@ -21,6 +21,8 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
   for (const auto& p : points)
     if (p.allFinite()) cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   if (cloud.size() == 0) return;
+  for (const auto& p : cloud) max_z_ = std::max(max_z_, static_cast<double>(p.z()));
+  max_z_ = std::max(max_z_, origin.z());
   tree_->insertPointCloud(cloud, octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
                                                   static_cast<float>(origin.z())),
                           params_.max_range, /*lazy_eval=*/false, /*discretize=*/true);
@@ -74,9 +76,9 @@ std::size_t OctoMapper::updateGrid() {
   for (auto it = tree_->changedKeysBegin(); it != tree_->changedKeysEnd(); ++it) columns.insert({it->first[0], it->first[1]});
   tree_->resetChangeDetection();
   if (columns.empty()) return 0;
-  double mx, my, mz;
-  tree_->getMetricMax(mx, my, mz);  // nothing is mapped above the tree's top (a full traversal: once)
-  const double z_top = std::min(params_.z_max, mz);
+  // nothing is mapped above the highest point or sensor inserted (getMetricMax would traverse
+  // the whole tree)
+  const double z_top = std::min(params_.z_max, max_z_ + params_.resolution);
   for (const auto& [kx, ky] : columns) {
     const double x = tree_->keyToCoord(kx), y = tree_->keyToCoord(ky);
     ensureCovers(x, y);
@@ -90,6 +92,7 @@ std::size_t OctoMapper::updateGrid() {
 std::size_t OctoMapper::leafCount() const { return tree_->getNumLeafNodes(); }
 
 void OctoMapper::clear() {
+  max_z_ = -1e300;
   tree_->clear();
   tree_->resetChangeDetection();
   grid_ = GridMap();

@@ -1,6 +1,7 @@
 #include "acslam/slam/agent_slam.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 namespace acslam {
@@ -34,6 +35,8 @@ void AgentSlam::insertKeyframe(const Keyframe& k) {
       if (p.z() > 0.0) pts.push_back(k.world_T_camera * p);
   }
   mapper_.insert(pts, k.world_T_camera.translation());
+  if (inserted_at_.size() <= static_cast<std::size_t>(k.id)) inserted_at_.resize(static_cast<std::size_t>(k.id) + 1);
+  inserted_at_[static_cast<std::size_t>(k.id)] = k.world_T_camera.translation();
 }
 
 TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double stamp, const Pose2D* odom_base) {
@@ -48,7 +51,13 @@ TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double
     t0 = Clock::now();
     if (params_.dense) kf_depth_.push_back(depth.clone());
     ++timing_.keyframes;
-    rebuild_pending_ |= r.loop_closed;
+    if (r.loop_closed) {
+      double shift = 0.0;
+      const auto& kfs = tracker_.keyframes();
+      for (std::size_t i = 0; i < inserted_at_.size() && i < kfs.size(); ++i)
+        shift = std::max(shift, (kfs[i].world_T_camera.translation() - inserted_at_[i]).norm());
+      rebuild_pending_ |= shift >= params_.rebuild_min_shift;
+    }
     if (rebuild_pending_ && stamp - last_rebuild_ >= params_.rebuild_min_interval) {
       mapper_.clear();
       for (const Keyframe& k : tracker_.keyframes()) insertKeyframe(k);

@@ -53,6 +53,7 @@ class OctoMapper {
   OctoMapperParams params_;
   std::unique_ptr<octomap::OcTree> tree_;
   GridMap grid_;
+  double max_z_ = -1e300;
 };
 
 }  // namespace acslam

@@ -3,8 +3,9 @@
 // its map points (the paper's mode) or a subsampled dense depth image (option) into the
 // agent's OctoMap, from the keyframe's camera centre; the 2D grid is projected in the agent's
 // height band. After a loop closure moves the keyframes, the OctoMap is rebuilt from all
-// keyframes at their corrected poses (the map then follows the poses exactly); rebuilds are
-// spaced by rebuild_min_interval, keyframes in between are inserted at their current poses. Frames: the world is the agent's odometry
+// keyframes at their corrected poses (the map then follows the poses exactly) when some
+// keyframe moved more than rebuild_min_shift from where it was inserted; rebuilds are spaced by
+// rebuild_min_interval, keyframes in between are inserted at their current poses. Frames: the world is the agent's odometry
 // frame at start; base_T_camera is the camera mounting.
 #pragma once
 
@@ -24,6 +25,9 @@ struct AgentSlamParams {
   // After a loop closure the map is rebuilt at the next keyframe at least this long (s of
   // frame stamps) after the previous rebuild: bursts of closures cost one rebuild.
   double rebuild_min_interval = 10.0;
+  // ... and only when some keyframe moved at least this far from where it was inserted (m):
+  // smaller corrections leave the map within a voxel of the corrected poses.
+  double rebuild_min_shift = 0.05;
 };
 
 struct AgentSlamTiming {
@@ -61,6 +65,7 @@ class AgentSlam {
   cv::Mat last_depth_;
   std::vector<cv::Mat> kf_depth_;  // dense mode: the keyframes' depth images
   AgentSlamTiming timing_;
+  std::vector<Eigen::Vector3d> inserted_at_;  // keyframe positions used in the current map
   bool rebuild_pending_ = false;
   double last_rebuild_ = -1e9;
 };
