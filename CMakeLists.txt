@@ -48,6 +48,7 @@ add_library(acslam_core
   core/src/slam/tracker.cpp
   core/src/slam/uncertainty.cpp
   core/src/frontier_pipeline.cpp
+  core/src/fs_utils.cpp
   core/src/frontier_utils.cpp
   core/src/grid_map.cpp
   core/src/map_io.cpp

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "acslam/sim/simulator.h"
+#include "acslam/sim/slam_adapters.h"
 #include "acslam/slam/tracker.h"
 #include "sim_helpers.h"
 
@@ -15,25 +16,9 @@ using namespace acslam_test;
 
 namespace {
 
-PinholeCamera cameraOf(const sim::CameraSpec& s) {
-  PinholeCamera c;
-  c.fx = s.fx();
-  c.fy = s.fy();
-  c.cx = s.cx();
-  c.cy = s.cy();
-  c.width = s.width;
-  c.height = s.height;
-  c.min_depth = s.min_range;
-  c.max_depth = s.max_range;
-  return c;
-}
+PinholeCamera cameraOf(const sim::CameraSpec& s) { return sim::pinholeCamera(s); }
 
-Eigen::Isometry3d basePose(double x, double y, double yaw) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(x, y, 0);
-  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return T;
-}
+Eigen::Isometry3d basePose(double x, double y, double yaw) { return sim::planarIsometry(x, y, yaw); }
 
 double angleDeg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI; }
 

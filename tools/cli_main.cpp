@@ -1,8 +1,6 @@
 // acslam_cli: the compiled half of scripts/acslam (plugins, frontiers). Every failure is one
 // line on stderr and a non-zero exit: 2 for bad input (arguments, configuration, map),
 // 1 for anything else.
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 
@@ -22,6 +20,7 @@
 
 #include "acslam/config.h"
 #include "acslam/errors.h"
+#include "acslam/fs_utils.h"
 #include "acslam/frontier_pipeline.h"
 #include "acslam/map_io.h"
 #include "acslam/map_tools.h"
@@ -45,18 +44,6 @@ double parseDouble(const std::string& flag, const std::string& s) {
   return v;
 }
 
-void makeDirs(const std::string& dir) {
-  std::string cur;
-  std::stringstream ss(dir);
-  std::string part;
-  if (!dir.empty() && dir[0] == '/') cur = "/";
-  while (std::getline(ss, part, '/')) {
-    if (part.empty()) continue;
-    cur += part + "/";
-    if (mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST) throw acslam::Error("--out: cannot create directory '" + cur + "': " + std::strerror(errno));
-  }
-  if (access(dir.c_str(), W_OK) != 0) throw acslam::Error("--out: directory '" + dir + "' is not writable");
-}
 
 int cmdPlugins() {
   acslam::PluginHost host;
@@ -142,7 +129,7 @@ int cmdFrontiers(const std::vector<std::string>& args) {
   if (truth.at(sc) != 0)
     throw UsageError("--start " + sp.str() + " is not in a free cell of " + map_path + " (value " +
                      std::to_string(truth.at(sc)) + ")");
-  makeDirs(out_dir);
+  acslam::makeDirectories(out_dir);
   acslam::LoadedPlugins plugins = host.load(cfg);
 
   const acslam::GridMap partial = acslam::revealFrom(truth, start, radius);

@@ -1,7 +1,6 @@
 // acslam_sim: world-info, the simulator demo and the simulator benchmark (plain C++, no ROS).
 // Bad input is one line on stderr and exit code 2.
 #include <sys/resource.h>
-#include <sys/stat.h>
 
 #include <chrono>
 #include <cmath>
@@ -23,7 +22,9 @@
 #include "acslam/map_tools.h"
 #include "acslam/sim/simulator.h"
 #include "acslam/mapping/grid_merge.h"
+#include "acslam/sim/slam_adapters.h"
 #include "acslam/sim/visualize.h"
+#include "acslam/fs_utils.h"
 #include "acslam/slam/agent_slam.h"
 
 namespace {
@@ -42,18 +43,6 @@ double toDouble(const std::string& flag, const std::string& s) {
   return v;
 }
 
-void makeDirs(const std::string& dir) {
-  std::string cur;
-  std::stringstream ss(dir);
-  std::string part;
-  if (!dir.empty() && dir[0] == '/') cur = "/";
-  while (std::getline(ss, part, '/')) {
-    if (part.empty()) continue;
-    cur += part + "/";
-    if (mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST)
-      throw acslam::Error("--out: cannot create directory '" + cur + "': " + std::strerror(errno));
-  }
-}
 
 double peakRssMb() {
   rusage ru{};
@@ -166,7 +155,7 @@ class ScriptedDriver {
 int cmdRun(const std::vector<std::string>& args) {
   const RunOptions o = parseRun(args, true);
   auto world = acslam::sim::openWorld(o.world);
-  makeDirs(o.out);
+  acslam::makeDirectories(o.out);
   acslam::sim::Simulator sim(*world, {0.01, o.seed});
   ScriptedDriver driver(sim, o);
   std::cout << "world " << world->spec.name << ": free area " << std::fixed << std::setprecision(1) << world->free_area_m2
@@ -266,26 +255,6 @@ int cmdBench(const std::vector<std::string>& args) {
 }
 
 
-acslam::PinholeCamera pinholeOf(const acslam::sim::CameraSpec& s) {
-  acslam::PinholeCamera c;
-  c.fx = s.fx();
-  c.fy = s.fy();
-  c.cx = s.cx();
-  c.cy = s.cy();
-  c.width = s.width;
-  c.height = s.height;
-  c.min_depth = s.min_range;
-  c.max_depth = s.max_range;
-  return c;
-}
-
-Eigen::Isometry3d isoOf(double x, double y, double yaw) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(x, y, 0);
-  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return T;
-}
-
 // A scripted tour (worlds/routes/*.yaml): waypoints per robot, followed by pure pursuit on the
 // true pose -- the experimenter's script, not the SLAM.
 std::map<std::string, std::vector<acslam::Point2D>> loadRoute(const std::string& path) {
@@ -347,12 +316,10 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       p.mapper.max_range = 8.0;
       p.mapper.resolution = 0.10;  // as the authors' octomap_server; the UAV's rays are long
     }
-    const Eigen::Isometry3d base_T_cam =
-        acslam::sim::CameraPose{0, 0, r.type == AgentType::Ground ? r.camera.mount_height : 0.0, 0, r.camera.pitch_deg * M_PI / 180}
-            .toIsometry();
-    agents[i].lc = std::make_unique<acslam::AgentSlam>(pinholeOf(r.camera), base_T_cam, p);
+    const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
+    agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;
-    agents[i].nolc = std::make_unique<acslam::AgentSlam>(pinholeOf(r.camera), base_T_cam, p);
+    agents[i].nolc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
   }
   sim.onCamera([&](std::size_t i, const acslam::sim::CameraFrame& f) {
     Agent& a = agents[i];
@@ -366,7 +333,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     a.nolc_s += std::chrono::duration<double>(Clock::now() - t).count();
     // truth in the agent's start frame (metrics only)
     const auto s = sim.truth(i);
-    const Eigen::Isometry3d truth = isoOf(r.pose.x, r.pose.y, r.pose.yaw).inverse() * isoOf(s.x, s.y, s.yaw);
+    const Eigen::Isometry3d truth = acslam::sim::planarIsometry(r.pose.x, r.pose.y, r.pose.yaw).inverse() * acslam::sim::planarIsometry(s.x, s.y, s.yaw);
     const auto e_lc = a.lc->basePose(), e_no = a.nolc->basePose();
     a.err_lc.push_back(std::hypot(e_lc.x - truth.translation().x(), e_lc.y - truth.translation().y()));
     a.err_nolc.push_back(std::hypot(e_no.x - truth.translation().x(), e_no.y - truth.translation().y()));
@@ -407,7 +374,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < sim.agents(); ++i) {
     agents[i].lc->updateGrid();
     const auto& ri = sim.robot(i).pose;
-    const Eigen::Isometry3d rel = isoOf(r0.x, r0.y, r0.yaw).inverse() * isoOf(ri.x, ri.y, ri.yaw);
+    const Eigen::Isometry3d rel = acslam::sim::planarIsometry(r0.x, r0.y, r0.yaw).inverse() * acslam::sim::planarIsometry(ri.x, ri.y, ri.yaw);
     grids.push_back({&agents[i].lc->grid(), {rel.translation().x(), rel.translation().y(),
                                              std::atan2(rel.linear()(1, 0), rel.linear()(0, 0))}});
   }
@@ -489,7 +456,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmdRun(args);
     if (cmd == "bench") return cmdBench(args);
     if (cmd == "bench-slam") {
-      makeDirs("results/bench_slam");
+      acslam::makeDirectories("results/bench_slam");
       std::vector<std::string> a = args;
       bool has_out = false;
       for (const auto& x : a) has_out |= x == "--out";

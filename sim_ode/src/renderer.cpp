@@ -44,51 +44,19 @@ bool clipToRect(double px, double py, double dx, double dy, const Bounds& b, dou
   return *s0 <= *s1;
 }
 
-// Amanatides-Woo walk over the cells of a grid (cell size `cell`, nw x nh cells from (ox, oy))
-// crossed by p + s d, s in [s0, s1] (d unit). visit(cx, cy, s_enter, s_exit, face) gets grid
-// indices offset by (gx0, gy0) and returns false to stop; face is the axis of the boundary
-// crossed to enter (0 = x, 1 = y; first_face for the first cell). Returns false if stopped.
-template <class Visit>
-bool dda(double ox, double oy, double cell, int nw, int nh, int gx0, int gy0, double px, double py, double dx,
-         double dy, double s0, double s1, int first_face, Visit&& visit) {
-  if (!clipToRect(px, py, dx, dy, {ox, oy, ox + nw * cell, oy + nh * cell}, &s0, &s1)) return true;
-  const double gx = (px + s0 * dx - ox) / cell, gy = (py + s0 * dy - oy) / cell;
-  int cx = std::min(std::max(static_cast<int>(std::floor(gx)), 0), nw - 1);
-  int cy = std::min(std::max(static_cast<int>(std::floor(gy)), 0), nh - 1);
-  const int stx = dx > 0 ? 1 : -1, sty = dy > 0 ? 1 : -1;
-  const double adx = std::fabs(dx), ady = std::fabs(dy);
-  const double tdx = adx > 1e-12 ? cell / adx : kInf;
-  const double tdy = ady > 1e-12 ? cell / ady : kInf;
-  double tmx = adx > 1e-12 ? s0 + ((dx > 0 ? (cx + 1) - gx : gx - cx) * cell) / adx : kInf;
-  double tmy = ady > 1e-12 ? s0 + ((dy > 0 ? (cy + 1) - gy : gy - cy) * cell) / ady : kInf;
-  double s = s0;
-  int face = first_face;
-  while (s <= s1) {
-    const double next = std::min(tmx, tmy);
-    if (!visit(gx0 + cx, gy0 + cy, s, std::min(next, s1), face)) return false;
-    if (tmx < tmy) {
-      cx += stx;
-      s = tmx;
-      tmx += tdx;
-      face = 0;
-    } else {
-      cy += sty;
-      s = tmy;
-      tmy += tdy;
-      face = 1;
-    }
-    if (cx < 0 || cy < 0 || cx >= nw || cy >= nh) return true;
-  }
-  return true;
-}
-
 // Walks the raster cells crossed by p + s d (s in [s0, s1], d unit) in order, jumping over
 // free space with the distance field: from a cell whose centre is D cells from the nearest
 // solid cell, the ray can advance (D - 1.5) cells without touching a solid cell (the point is
 // within 0.71 cells of the centre, the solid within D - 0.71). visit(cx, cy, s_enter, s_exit,
 // face) returns false to stop; face is the axis crossed to enter (0 = x, 1 = y, -1 unknown).
-template <class Visit>
-void walkCells(const WorldGeometry& g, double px, double py, double dx, double dy, double s0, double s1, Visit&& visit) {
+// skipped(s_a, s_b) hears of every free span jumped over (and returns false to stop).
+struct NoSkip {
+  bool operator()(double, double) const { return true; }
+};
+
+template <class Visit, class Skipped = NoSkip>
+void walkCells(const WorldGeometry& g, double px, double py, double dx, double dy, double s0, double s1, Visit&& visit,
+               Skipped&& skipped = NoSkip()) {
   const double res = g.resolution(), ox = g.originX(), oy = g.originY();
   const int nw = g.width(), nh = g.height();
   if (!clipToRect(px, py, dx, dy, {ox, oy, ox + nw * res, oy + nh * res}, &s0, &s1)) return;
@@ -111,7 +79,9 @@ void walkCells(const WorldGeometry& g, double px, double py, double dx, double d
   while (s <= s1) {
     const float D = g.freeDistance(cx, cy);
     if (D > 2.0f) {
-      s += (D - 1.5f) * res;
+      const double s_next = s + (D - 1.5f) * res;
+      if (!skipped(s, std::min(s_next, s1))) return;
+      s = s_next;
       if (s > s1) return;
       init(s);
       face = -1;
@@ -346,8 +316,7 @@ bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, Ca
   out->intensity.create(spec.height, spec.width, CV_8UC1);
   float* depth = out->depth.ptr<float>(0);
   uint8_t* shade = out->intensity.ptr<uint8_t>(0);
-  const double res = g_.resolution(), inv_res = 1.0 / res, ox = g_.originX(), oy = g_.originY();
-  const int nw = g_.width(), nh = g_.height();
+  const double res = g_.resolution();
   const double cyaw = std::cos(pose.yaw), syaw = std::sin(pose.yaw);
   const float min_r = static_cast<float>(spec.min_range), max_r = static_cast<float>(spec.max_range);
   for (int b = 0; b < kOverheadBins; ++b) {
@@ -396,48 +365,18 @@ bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, Ca
     // March outward through the height map, jumping over free floor with the distance field.
     const double r_end = cz * L.pixels[end - 1].rho + res;
     double s0 = 0.0, s1 = r_end;
-    if (clipToRect(pose.x, pose.y, ex, ey, g_.bounds(), &s0, &s1)) {
-      if (s0 > 0) assign(0.0, s0, 0.0, WorldGeometry::kTopFloor, -1);  // outside the raster: floor
-      const int stx = ex > 0 ? 1 : -1, sty = ey > 0 ? 1 : -1;
-      const double adx = std::fabs(ex), ady = std::fabs(ey);
-      const double tdx = adx > 1e-12 ? res / adx : kInf, tdy = ady > 1e-12 ? res / ady : kInf;
-      int cx = 0, cyc = 0, face = -1;
-      double tmx = kInf, tmy = kInf, s = s0;
-      auto init = [&](double at) {
-        const double gx = (pose.x + at * ex - ox) * inv_res, gy = (pose.y + at * ey - oy) * inv_res;
-        cx = std::min(std::max(fastFloor(gx), 0), nw - 1);
-        cyc = std::min(std::max(fastFloor(gy), 0), nh - 1);
-        tmx = adx > 1e-12 ? at + (ex > 0 ? (cx + 1) - gx : gx - cx) * tdx : kInf;
-        tmy = ady > 1e-12 ? at + (ey > 0 ? (cyc + 1) - gy : gy - cyc) * tdy : kInf;
-      };
-      init(s);
-      while (s <= s1 && i < end) {
-        const float D = g_.freeDistance(cx, cyc);
-        if (D > 2.0f) {
-          const double s_next = s + (D - 1.5f) * res;
-          assign(s, std::min(s_next, s1), 0.0, WorldGeometry::kTopFloor, -1);
-          s = s_next;
-          if (s > s1) break;
-          init(s);
-          face = -1;
-          continue;
-        }
-        const double next = std::min(std::min(tmx, tmy), s1);
-        assign(s, next, g_.topHeight(cx, cyc), g_.topSource(cx, cyc), face);
-        if (tmx < tmy) {
-          cx += stx;
-          s = tmx;
-          tmx += tdx;
-          face = 0;
-        } else {
-          cyc += sty;
-          s = tmy;
-          tmy += tdy;
-          face = 1;
-        }
-        if (cx < 0 || cyc < 0 || cx >= nw || cyc >= nh) break;
-      }
-    }
+    if (clipToRect(pose.x, pose.y, ex, ey, g_.bounds(), &s0, &s1) && s0 > 0)
+      assign(0.0, s0, 0.0, WorldGeometry::kTopFloor, -1);  // before the raster: floor
+    walkCells(
+        g_, pose.x, pose.y, ex, ey, 0.0, r_end,
+        [&](int cx, int cy, double sa, double sb, int face) {
+          assign(sa, sb, g_.topHeight(cx, cy), g_.topSource(cx, cy), face);
+          return i < end;
+        },
+        [&](double sa, double sb) {
+          assign(sa, sb, 0.0, WorldGeometry::kTopFloor, -1);
+          return i < end;
+        });
     assign(0.0, kInf, 0.0, WorldGeometry::kTopFloor, -1);  // the rest: floor beyond the raster
   }
   return true;
