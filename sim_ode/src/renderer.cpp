@@ -229,6 +229,24 @@ void Renderer::collectIntervals(double px, double py, double dx, double dy, doub
     return true;
   });
   std::sort(intervals_.begin(), intervals_.end(), [](const Interval& a, const Interval& b) { return a.s_in < b.s_in; });
+  // The entry point of an interval is the same for every row: its face's texture coordinate too.
+  for (Interval& iv : intervals_) {
+    const double x = px + dx * iv.s_in, y = py + dy * iv.s_in;
+    if (iv.kind == 0) {
+      iv.tex_u = iv.face == 0 ? y : x;
+      iv.density = g_.wallTexture();
+      iv.surface = 1u + static_cast<uint32_t>(iv.face);
+      iv.base = iv.face == 0 ? 150 : 125;
+    } else {
+      const Box& b = g_.boxes()[iv.box];
+      const double c = g_.boxCos(iv.box), s = g_.boxSin(iv.box);
+      const double rx = x - b.center[0], ry = y - b.center[1];
+      iv.tex_u = iv.face == 0 ? -s * rx + c * ry : c * rx + s * ry;
+      iv.density = b.texture;
+      iv.surface = 16u + iv.box * 4u + static_cast<uint32_t>(iv.face);
+      iv.base = iv.face == 0 ? 145 : 120;
+    }
+  }
 }
 
 inline uint8_t Renderer::shadeSide(const Interval& iv, double x, double y, double z) const {
@@ -416,7 +434,7 @@ void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, Camer
         const double z_in = cz + m * iv.s_in;
         if (z_in >= iv.zlo && z_in <= iv.zhi) {
           s_hit = iv.s_in;
-          shade = shadeSide(iv, pose.x + ex * s_hit, pose.y + ey * s_hit, z_in);
+          shade = textureAt(iv.tex_u, z_in, iv.density, iv.surface, iv.base, cache());
           found = true;
           break;
         }

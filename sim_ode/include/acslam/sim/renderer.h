@@ -69,6 +69,10 @@ class Renderer {
     int kind;             // 0 map column, 1 box
     int face;             // entry face: 0 = x-normal, 1 = y-normal (map); box local axis (box)
     uint32_t box;
+    // texture of the entry face at the entry point, the same for every row of the column
+    double tex_u = 0, density = 0;
+    uint32_t surface = 0;
+    uint8_t base = 0;
   };
   void collectIntervals(double px, double py, double dx, double dy, double s_max, double cz, double m_top,
                         double m_bottom);
