@@ -15,7 +15,7 @@ OctoMapper::OctoMapper(const OctoMapperParams& params)
 
 OctoMapper::~OctoMapper() = default;
 
-void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin) {
+void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin, bool lazy) {
   octomap::Pointcloud cloud;
   cloud.reserve(points.size());
   for (const auto& p : points)
@@ -25,8 +25,10 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
   max_z_ = std::max(max_z_, origin.z());
   tree_->insertPointCloud(cloud, octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
                                                   static_cast<float>(origin.z())),
-                          params_.max_range, /*lazy_eval=*/false, /*discretize=*/true);
+                          params_.max_range, lazy, /*discretize=*/true);
 }
+
+void OctoMapper::finishBatch() { tree_->updateInnerOccupancy(); }
 
 int8_t OctoMapper::columnValue(double x, double y, double z_top) const {
   bool free = false;

@@ -21,7 +21,7 @@ AgentSlam::AgentSlam(const PinholeCamera& camera, const Eigen::Isometry3d& base_
     : camera_(camera), base_T_camera_(base_T_camera), params_(params), orb_(params.orb), tracker_(camera, params.tracker),
       mapper_(params.mapper) {}
 
-void AgentSlam::insertKeyframe(const Keyframe& k) {
+void AgentSlam::insertKeyframe(const Keyframe& k, bool lazy) {
   std::vector<Eigen::Vector3d> pts;
   if (params_.dense && static_cast<std::size_t>(k.id) < kf_depth_.size()) {
     const cv::Mat& d = kf_depth_[static_cast<std::size_t>(k.id)];
@@ -34,7 +34,7 @@ void AgentSlam::insertKeyframe(const Keyframe& k) {
     for (const auto& p : k.frame.points)
       if (p.z() > 0.0) pts.push_back(k.world_T_camera * p);
   }
-  mapper_.insert(pts, k.world_T_camera.translation());
+  mapper_.insert(pts, k.world_T_camera.translation(), lazy);
   if (inserted_at_.size() <= static_cast<std::size_t>(k.id)) inserted_at_.resize(static_cast<std::size_t>(k.id) + 1);
   inserted_at_[static_cast<std::size_t>(k.id)] = k.world_T_camera.translation();
 }
@@ -60,7 +60,8 @@ TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double
     }
     if (rebuild_pending_ && stamp - last_rebuild_ >= params_.rebuild_min_interval) {
       mapper_.clear();
-      for (const Keyframe& k : tracker_.keyframes()) insertKeyframe(k);
+      for (const Keyframe& k : tracker_.keyframes()) insertKeyframe(k, true);
+      mapper_.finishBatch();
       ++timing_.rebuilds;
       rebuild_pending_ = false;
       last_rebuild_ = stamp;

@@ -80,6 +80,7 @@ void Tracker::addKeyframe(const RgbdFrame& frame, const Eigen::Isometry3d& pose,
 bool Tracker::closeLoop() {
   if (!params_.loop_closure || keyframes_.size() < 2) return false;
   const Keyframe& cur = keyframes_.back();
+  if (cur.id - last_loop_kf_ < params_.loop_min_spacing) return false;
   const Eigen::Vector3d axis = cur.world_T_camera.linear().col(2);
   std::vector<std::pair<double, int>> cand;
   for (const Keyframe& k : keyframes_) {
@@ -107,6 +108,7 @@ bool Tracker::closeLoop() {
     graph_.optimize(20);
     for (std::size_t i = 0; i < keyframes_.size(); ++i) keyframes_[i].world_T_camera = graph_.nodes()[i];
     ++loop_closures_;
+    last_loop_kf_ = cur.id;
     return true;
   }
   return false;

@@ -36,8 +36,10 @@ class OctoMapper {
   OctoMapper(const OctoMapper&) = delete;
   OctoMapper& operator=(const OctoMapper&) = delete;
 
-  // Points in the world frame observed from `origin` (the camera centre).
-  void insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin);
+  // Points in the world frame observed from `origin` (the camera centre). With lazy = true the
+  // inner nodes are not updated (faster for a batch); call finishBatch() after the batch.
+  void insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin, bool lazy = false);
+  void finishBatch();
   // Recomputes the grid columns changed since the last call; returns how many.
   std::size_t updateGrid();
   const GridMap& grid() const { return grid_; }

@@ -23,11 +23,12 @@ struct AgentSlamParams {
   bool dense = false;   // insert dense depth instead of ORB map points
   int dense_step = 8;   // pixel step of the dense subsampling
   // After a loop closure the map is rebuilt at the next keyframe at least this long (s of
-  // frame stamps) after the previous rebuild: bursts of closures cost one rebuild.
-  double rebuild_min_interval = 10.0;
+  // frame stamps) after the previous rebuild (a rebuild re-inserts every keyframe: its cost
+  // grows with the map): bursts of closures cost one rebuild.
+  double rebuild_min_interval = 60.0;
   // ... and only when some keyframe moved at least this far from where it was inserted (m):
   // smaller corrections leave the map within a voxel of the corrected poses.
-  double rebuild_min_shift = 0.05;
+  double rebuild_min_shift = 0.10;
 };
 
 struct AgentSlamTiming {
@@ -54,7 +55,7 @@ class AgentSlam {
   const AgentSlamTiming& timing() const { return timing_; }
 
  private:
-  void insertKeyframe(const Keyframe& k);
+  void insertKeyframe(const Keyframe& k, bool lazy = false);
 
   PinholeCamera camera_;
   Eigen::Isometry3d base_T_camera_;

@@ -52,6 +52,10 @@ struct TrackerParams {
   double loop_max_angle_deg = 60.0;
   int loop_min_inliers = 20;
   int loop_candidates = 3;
+  // Keyframes between two loop-closure attempts after a closure: on a revisit every new
+  // keyframe would close a loop with the same place; one closure per pass is enough and each
+  // costs a graph optimisation.
+  int loop_min_spacing = 10;
 };
 
 struct Keyframe {
@@ -116,6 +120,7 @@ class Tracker {
   std::vector<PoseGraphEdge> edges_;
   int ref_ = -1;
   int lost_events_ = 0, relocalizations_ = 0, lost_frames_ = 0, loop_closures_ = 0;
+  int last_loop_kf_ = -1000000;
   PoseGraph graph_;
 };
 
