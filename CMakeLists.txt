@@ -92,7 +92,8 @@ endforeach()
 set(ACSLAM_PLUGIN_LIBS acslam_frontier_detectors acslam_frontier_filters)
 
 # --- ROS glue --------------------------------------------------------------------------------
-add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp ros/src/sim_conversions.cpp)
+add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp ros/src/sim_conversions.cpp
+  ros/src/slam_conversions.cpp)
 target_compile_options(acslam_ros PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(acslam_ros acslam_sim acslam_core ${catkin_LIBRARIES})
 

@@ -3,6 +3,9 @@
 
 #include "acslam/errors.h"
 #include "acslam/ros/conversions.h"
+#include "acslam/ros/slam_conversions.h"
+
+#include <cstring>
 #include "test_helpers.h"
 
 using namespace acslam;
@@ -49,4 +52,39 @@ TEST(Conversions, FrontiersToPoseArrayAndMarkers) {
   ASSERT_EQ(markers.markers.size(), 2u);
   EXPECT_EQ(markers.markers[0].points.size(), 2u);
   EXPECT_EQ(markers.markers[1].points.size(), 1u);
+}
+
+TEST(Conversions, PoseGraphMarkersPointCloudAndState) {
+  std::vector<Keyframe> kfs(3);
+  for (int i = 0; i < 3; ++i) {
+    kfs[static_cast<std::size_t>(i)].id = i;
+    kfs[static_cast<std::size_t>(i)].world_T_camera.translation() = Eigen::Vector3d(i, 0, 0.3);
+    kfs[static_cast<std::size_t>(i)].frame.points = {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, 0)};  // one without depth
+  }
+  std::vector<PoseGraphEdge> edges(3);
+  edges[0].from = 0;
+  edges[0].to = 1;
+  edges[1].from = 1;
+  edges[1].to = 2;
+  edges[2].from = 0;
+  edges[2].to = 2;
+  edges[2].type = PoseGraphEdge::Type::LoopClosure;
+  const auto m = toPoseGraphMarkers(kfs, edges, "robot_0/odom", ros::Time(2.0), "pose_graph");
+  ASSERT_EQ(m.markers.size(), 3u);
+  EXPECT_EQ(m.markers[0].points.size(), 3u);
+  EXPECT_EQ(m.markers[1].points.size(), 4u);  // two tracking edges, two ends each
+  EXPECT_EQ(m.markers[2].points.size(), 2u);  // one loop closure
+  EXPECT_DOUBLE_EQ(m.markers[2].points[1].x, 2.0);
+  const auto pts = mapPoints(kfs);
+  ASSERT_EQ(pts.size(), 3u);  // the depth-less point is left out
+  EXPECT_DOUBLE_EQ(pts[1].x(), 1.0);
+  EXPECT_DOUBLE_EQ(pts[1].z(), 1.3);
+  const auto cloud = toPointCloud(pts, "map", ros::Time(2.0));
+  EXPECT_EQ(cloud.width, 3u);
+  EXPECT_EQ(cloud.data.size(), 36u);
+  float z = 0;
+  std::memcpy(&z, &cloud.data[12 * 1 + 8], 4);
+  EXPECT_FLOAT_EQ(z, 1.3f);
+  EXPECT_STREQ(toString(SlamState::Lost), "LOST");
+  EXPECT_STREQ(toString(SlamState::NotInitialized), "NOT_INITIALIZED");
 }
