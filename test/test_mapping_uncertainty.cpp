@@ -4,6 +4,8 @@
 
 #include "acslam/mapping/grid_merge.h"
 #include "acslam/mapping/octo_mapper.h"
+#include "acslam/metrics/map_quality.h"
+#include "acslam/errors.h"
 #include "acslam/slam/uncertainty.h"
 #include "test_helpers.h"
 
@@ -230,4 +232,38 @@ TEST(OctoMapper, IncrementalUpdatesAndGrowth) {
   m.clear();
   EXPECT_EQ(m.leafCount(), 0u);
   EXPECT_TRUE(m.grid().empty());
+}
+
+TEST(MapQuality, HandComputedImages) {
+  // a 40 x 30 room: walls on the border, free inside
+  GridMap truth(40, 30, 0.1, {0, 0, 0}, 0);
+  for (int x = 0; x < 40; ++x) truth.set(x, 0, 100), truth.set(x, 29, 100);
+  for (int y = 0; y < 30; ++y) truth.set(0, y, 100), truth.set(39, y, 100);
+  MapQuality q = compareMaps(truth, truth, {}, 0.0);
+  EXPECT_EQ(q.width, 38);   // crop: the free cells' bounding box
+  EXPECT_EQ(q.height, 28);
+  EXPECT_DOUBLE_EQ(q.mse, 0.0);
+  EXPECT_NEAR(q.ssim, 1.0, 1e-6);
+  EXPECT_NEAR(q.ncc, 1.0, 1e-6);
+  EXPECT_NEAR(q.cs, 1.0, 1e-6);
+  // nothing known: every cell differs by 0.5
+  const GridMap unknown(40, 30, 0.1, {0, 0, 0}, -1);
+  q = compareMaps(unknown, truth, {}, 0.1);
+  EXPECT_NEAR(q.mse, 0.25, 1e-9);
+  // a map shifted by 3 cells scores lower, with a wall in the wrong place
+  GridMap shifted(40, 30, 0.1, {0.3, 0, 0}, 0);
+  shifted.data() = truth.data();
+  const MapQuality qs = compareMaps(shifted, truth, {}, 0.1);
+  EXPECT_GT(qs.mse, 0.0);
+  EXPECT_LT(qs.ssim, 0.95);
+  EXPECT_LT(qs.ncc, 0.95);
+  // the same map expressed in a rotated frame, with its pose given: identical scores
+  GridMap rotated(30, 40, 0.1, {0, 0, 0}, 0);  // the room rotated by +90 deg about the origin
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) rotated.set(29 - y, x, truth.at(x, y));
+  // rotated frame: x' = y, y' = -x + 3 (cells): truth point (x, y) = R(-90) * (x', y') + (0, 3)
+  const MapQuality qr = compareMaps(rotated, truth, {0.0, 3.0, -M_PI / 2}, 0.1);
+  EXPECT_LT(qr.mse, 0.01);
+  EXPECT_GT(qr.ssim, 0.97);
+  EXPECT_THROW(compareMaps(truth, GridMap(), {}), MapError);
 }

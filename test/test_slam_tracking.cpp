@@ -8,6 +8,8 @@
 
 #include "acslam/sim/simulator.h"
 #include "acslam/sim/slam_adapters.h"
+#include "acslam/metrics/map_quality.h"
+#include "acslam/slam/agent_slam.h"
 #include "acslam/slam/tracker.h"
 #include "sim_helpers.h"
 
@@ -187,4 +189,54 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   RecordProperty("end_error_lc_mm", static_cast<int>(1000 * e_lc));
   RecordProperty("end_error_no_lc_mm", static_cast<int>(1000 * e_nolc));
   RecordProperty("keyframes", static_cast<int>(lc.keyframes().size()));
+}
+
+TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
+  // robot_0 looks around in room A, crosses the door, looks around in room B and comes back;
+  // its OctoMap projected in the ground band is compared with the true reachable-space grid.
+  const auto w = sim::openWorld(sourceDir() + "/worlds/two_rooms.yaml");
+  sim::Simulator sim(*w, {0.01, 3});
+  const sim::RobotSpec& r = w->spec.robots[0];
+  AgentSlam slam(sim::pinholeCamera(r.camera), sim::baseToCamera(r));
+  sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
+    if (i != 0) return;
+    const Pose2D o = sim.odometry(0);
+    slam.process(f.intensity, f.depth, f.stamp, &o);
+  });
+  auto spin = [&]() {
+    for (int k = 0; k < static_cast<int>(2 * M_PI / 0.8 / 0.01); ++k) {
+      sim.setCommand(0, 0.0, 0.8);
+      sim.step();
+    }
+  };
+  auto go = [&](double x, double y) {
+    for (int k = 0; k < 4000; ++k) {
+      const sim::BodyState s = sim.truth(0);
+      if (std::hypot(x - s.x, y - s.y) < 0.1) return;
+      const double err = std::remainder(std::atan2(y - s.y, x - s.x) - s.yaw, 2 * M_PI);
+      sim.setCommand(0, std::fabs(err) < 0.3 ? 0.4 : 0.0, std::clamp(2.0 * err, -1.0, 1.0));
+      sim.step();
+    }
+  };
+  spin();
+  go(3.0, 2.0);
+  go(5.0, 2.0);
+  go(6.0, 2.0);
+  spin();
+  go(3.0, 2.0);
+  go(1.5, 2.0);
+  slam.updateGrid();
+  const MapQuality q = compareMaps(slam.grid(), w->ground_truth, r.pose, 0.3);
+  const MapQuality blank = compareMaps(GridMap(10, 10, 0.05), w->ground_truth, r.pose, 0.3);
+  // Stated thresholds (measured: SSIM 0.597, MSE 0.042, NCC 0.746; an empty map: SSIM 0.515,
+  // MSE 0.25). SSIM rewards even a blank map in uniform regions, so MSE and NCC carry the test.
+  EXPECT_GT(q.ssim, 0.55);
+  EXPECT_GT(q.ssim, blank.ssim);
+  EXPECT_LT(q.mse, 0.5 * blank.mse);
+  EXPECT_GT(q.ncc, 0.6);
+  EXPECT_EQ(slam.tracker().state(), SlamState::Ok);
+  RecordProperty("ssim_x1000", static_cast<int>(1000 * q.ssim));
+  RecordProperty("mse_x1000", static_cast<int>(1000 * q.mse));
+  RecordProperty("ncc_x1000", static_cast<int>(1000 * q.ncc));
+  RecordProperty("blank_ssim_x1000", static_cast<int>(1000 * blank.ssim));
 }
