@@ -142,10 +142,10 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t test_plugin_conformance test_cli test_ros_conversions)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS}
-                               ACSLAM_CLI="$<TARGET_FILE:acslam_cli>")
+                               ACSLAM_CLI="$<TARGET_FILE:acslam_cli>" ACSLAM_SIM_CLI="$<TARGET_FILE:acslam_sim_cli>")
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
     target_link_libraries(${t} acslam_ros acslam_core ${catkin_LIBRARIES} gtest_main)
-    add_dependencies(${t} acslam_cli ${ACSLAM_PLUGIN_LIBS})
+    add_dependencies(${t} acslam_cli acslam_sim_cli ${ACSLAM_PLUGIN_LIBS})
   endforeach()
 
   add_rostest_gtest(test_frontier_node_ros test/rostest/frontier_node.test test/rostest/test_frontier_node.cpp)

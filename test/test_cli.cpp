@@ -106,3 +106,31 @@ TEST(Cli, PluginsListsEveryPluginWithParameters) {
                         "acslam::PathPlanner"})
     EXPECT_TRUE(has(r.out, s)) << s << "\n" << r.out;
 }
+
+TEST(SimCli, WorldInfoAndBadInput) {
+  const std::string sim = ACSLAM_SIM_CLI;
+  auto r = runCommand(sim + " world-info " + sourceDir() + "/worlds/two_rooms.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "\"free_area_m2\": 29.360")) << r.out;
+  EXPECT_TRUE(has(r.out, "\"bounds\": [")) << r.out;
+  EXPECT_TRUE(has(r.out, "\"robots\": [{\"name\": \"robot_0\"")) << r.out;
+  EXPECT_EQ(lines(r.out), 1u);
+  const std::string dir = makeTempDir();
+  writeFile(dir + "/w.yaml", "name: w\nboxes: [{name: block, center: [1, 1, 0.5], size: [1, 1, 1]}]\n"
+                             "robots: [{name: r, pose: [1.2, 1.0, 0.0]}]\n");
+  for (const std::string& args : {"world-info " + dir + "/w.yaml", "world-info " + dir + "/none.yaml",
+                                  "run --world " + sourceDir() + "/worlds/two_rooms.yaml --duration -1",
+                                  "run --world " + sourceDir() + "/worlds/two_rooms.yaml --seed 1.5"}) {
+    r = runCommand(sim + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
+    EXPECT_EQ(lines(r.out), 1u) << args << "\n" << r.out;
+  }
+  r = runCommand(sim + " world-info " + dir + "/w.yaml");
+  EXPECT_TRUE(has(r.out, "robots[0].pose")) << r.out;
+  EXPECT_TRUE(has(r.out, "box 'block'")) << r.out;
+  // the demo writes its pictures
+  r = runCommand(sim + " run --world " + sourceDir() + "/worlds/two_rooms.yaml --duration 5 --out " + dir + "/demo");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"top_view.png", "robot_0_depth.png", "robot_0_intensity.png", "uav_0_depth.png", "trajectories.csv"})
+    EXPECT_TRUE(fileExists(dir + "/demo/" + f)) << f;
+}
