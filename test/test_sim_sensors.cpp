@@ -112,7 +112,7 @@ TEST(Camera, OrbFindsManyKeypointsOnTexturedAndFewOnPlainWalls) {
   };
   const int plain = onWall(3.4, 0.0, 1.5);         // 1.5 m from the bare wall
   const int textured = onWall(1.6, M_PI, 1.5);     // 1.5 m from the textured west wall
-  EXPECT_LE(plain, 5);
+  EXPECT_LE(plain, 10);  // a few where the wall meets the floor
   EXPECT_GE(textured, 100);
   RecordProperty("orb_plain_wall", plain);
   RecordProperty("orb_textured_wall", textured);
