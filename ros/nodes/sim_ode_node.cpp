@@ -67,9 +67,19 @@ int main(int argc, char** argv) {
   pnh.param("uav_pattern", uav_pattern, true);
   pnh.param("uav_spacing", spacing, 2.0);
   pnh.param("uav_speed", uav_speed, 1.0);
-  if (seed < 0 || rtf < 0 || tf_rate <= 0 || odom_rate <= 0 || spacing <= 0 || uav_speed <= 0) {
-    ROS_FATAL("sim_ode: out-of-range parameter (seed >= 0, rtf >= 0, tf_rate > 0, odom_rate > 0, uav_spacing > 0, uav_speed > 0)");
-    return 2;
+  struct Check {
+    const char* name;
+    double value;
+    bool ok;
+    const char* rule;
+  };
+  for (const Check& c : {Check{"seed", static_cast<double>(seed), seed >= 0, ">= 0"}, Check{"rtf", rtf, rtf >= 0, ">= 0"},
+                         Check{"tf_rate", tf_rate, tf_rate > 0, "> 0"}, Check{"odom_rate", odom_rate, odom_rate > 0, "> 0"},
+                         Check{"uav_spacing", spacing, spacing > 0, "> 0"}, Check{"uav_speed", uav_speed, uav_speed > 0, "> 0"}}) {
+    if (!c.ok) {
+      ROS_FATAL("sim_ode: parameter ~%s = %g must be %s", c.name, c.value, c.rule);
+      return 2;
+    }
   }
   std::unique_ptr<acslam::sim::World> world;
   try {
