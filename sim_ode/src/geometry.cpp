@@ -111,19 +111,11 @@ WorldGeometry::WorldGeometry(const WorldSpec& spec)
     box_cs_.push_back(std::cos(b.yaw));
     box_cs_.push_back(std::sin(b.yaw));
   }
-  // Coarse blocks: the highest solid referenced by any of their cells.
-  cw_ = (w_ + kCoarse - 1) / kCoarse;
-  ch_ = (h_ + kCoarse - 1) / kCoarse;
-  coarse_.assign(static_cast<std::size_t>(cw_) * ch_, 0.0f);
+  // Bounding box of the solids.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   for (int y = 0; y < h_; ++y)
     for (int x = 0; x < w_; ++x) {
-      float top = wall_[idx(x, y)] ? static_cast<float>(wall_height_) : 0.0f;
-      for (const uint32_t* b = cellBoxesBegin(x, y); b != cellBoxesEnd(x, y); ++b)
-        top = std::max(top, static_cast<float>(boxes_[*b].zmax()));
-      if (top <= 0.0f) continue;
-      float& c = coarse_[static_cast<std::size_t>(y / kCoarse) * cw_ + x / kCoarse];
-      c = std::max(c, top);
+      if (!wall_[idx(x, y)] && box_begin_[idx(x, y) + 1] == box_begin_[idx(x, y)]) continue;
       x0 = std::min(x0, ox_ + x * res_);
       y0 = std::min(y0, oy_ + y * res_);
       x1 = std::max(x1, ox_ + (x + 1) * res_);

@@ -40,12 +40,6 @@ class WorldGeometry {
   // cos and sin of each box's yaw (hot in the renderer).
   double boxCos(uint32_t i) const { return box_cs_[2 * i]; }
   double boxSin(uint32_t i) const { return box_cs_[2 * i + 1]; }
-  // Coarse grid (kCoarse x kCoarse cells) with the highest solid of each block, 0 if empty;
-  // ray casts skip empty blocks.
-  static constexpr int kCoarse = 8;
-  int coarseWidth() const { return cw_; }
-  int coarseHeight() const { return ch_; }
-  float coarseMaxHeight(int bx, int by) const { return coarse_[static_cast<std::size_t>(by) * cw_ + bx]; }
   // Distance (in cells) from each cell's centre to the nearest cell holding a solid; ray casts
   // jump over free space with it.
   float freeDistance(int cx, int cy) const { return free_dist_[idx(cx, cy)]; }
@@ -80,8 +74,6 @@ class WorldGeometry {
   std::vector<uint32_t> box_begin_, box_ids_;
   std::vector<Box> boxes_;
   std::vector<double> box_cs_;
-  int cw_ = 0, ch_ = 0;
-  std::vector<float> coarse_;
   std::vector<float> free_dist_;
   std::vector<float> top_h_;
   std::vector<int32_t> top_src_;
