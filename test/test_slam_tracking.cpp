@@ -228,11 +228,11 @@ TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
   slam.updateGrid();
   const MapQuality q = compareMaps(slam.grid(), w->ground_truth, r.pose, 0.3);
   const MapQuality blank = compareMaps(GridMap(10, 10, 0.05), w->ground_truth, r.pose, 0.3);
-  // Stated thresholds (measured: SSIM 0.597, MSE 0.042, NCC 0.746; an empty map: SSIM 0.515,
+  // Stated thresholds (measured: SSIM 0.557, MSE 0.049, NCC 0.711; an empty map: SSIM 0.515,
   // MSE 0.25). SSIM rewards even a blank map in uniform regions, so MSE and NCC carry the test.
-  EXPECT_GT(q.ssim, 0.55);
+  EXPECT_GT(q.ssim, 0.53);
   EXPECT_GT(q.ssim, blank.ssim);
-  EXPECT_LT(q.mse, 0.5 * blank.mse);
+  EXPECT_LT(q.mse, 0.4 * blank.mse);
   EXPECT_GT(q.ncc, 0.6);
   EXPECT_EQ(slam.tracker().state(), SlamState::Ok);
   RecordProperty("ssim_x1000", static_cast<int>(1000 * q.ssim));

@@ -38,7 +38,7 @@ struct TrackerParams {
   // Tracking matches guided by the predicted pose (search radius in pixels); brute force is
   // used when that finds too few matches, and always for relocalization and loop closure.
   bool guided_matching = true;
-  double guided_radius = 20.0;
+  double guided_radius = 12.0;
   // Lost frames with enough features after which tracking re-anchors on the odometry pose with
   // a new keyframe and an odometry edge (ORB-SLAM2 would stay lost); 0 = never.
   int reanchor_after_frames = 50;
