@@ -198,11 +198,7 @@ bool Renderer::boxSlab2D(uint32_t id, double px, double py, double dx, double dy
 void Renderer::collectIntervals(double px, double py, double dx, double dy, double s_max, double cz, double m_top,
                                 double m_bottom) {
   intervals_.clear();
-  ++stamp_;
-  if (stamp_ == 0) {  // wrapped: reset the stamps
-    std::fill(box_stamp_.begin(), box_stamp_.end(), 0);
-    stamp_ = 1;
-  }
+  newRay();
   double block = kInf;  // s of an interval that hides every ray of the column
   const double H = g_.wallHeight();
   auto blocksAll = [&](double s, double zlo, double zhi) {
@@ -216,8 +212,7 @@ void Renderer::collectIntervals(double px, double py, double dx, double dy, doub
       if (blocksAll(sa, 0.0, H)) block = std::min(block, sa);
     }
     for (const uint32_t* it = g_.cellBoxesBegin(cx, cy); it != g_.cellBoxesEnd(cx, cy); ++it) {
-      if (box_stamp_[*it] == stamp_) continue;
-      box_stamp_[*it] = stamp_;
+      if (!firstVisit(*it)) continue;
       const Box& b = g_.boxes()[*it];
       double t0, t1;
       int f;
@@ -514,11 +509,7 @@ void Renderer::renderGeneric(const CameraSpec& spec, const CameraPose& pose, Cam
         const double s_end = std::min(spec.max_range * hn, s_floor);
         double best = kInf;
         if (!skip) {
-          ++stamp_;
-          if (stamp_ == 0) {
-            std::fill(box_stamp_.begin(), box_stamp_.end(), 0);
-            stamp_ = 1;
-          }
+          newRay();
           walkCells(g_, pose.x, pose.y, ex, ey, s0, s_end, [&](int cx, int cy, double sa, double sb, int face) {
             if (best <= sa) return false;
             if (g_.wallCell(cx, cy)) {
@@ -536,8 +527,7 @@ void Renderer::renderGeneric(const CameraSpec& spec, const CameraPose& pose, Cam
               }
             }
             for (const uint32_t* it = g_.cellBoxesBegin(cx, cy); it != g_.cellBoxesEnd(cx, cy); ++it) {
-              if (box_stamp_[*it] == stamp_) continue;
-              box_stamp_[*it] = stamp_;
+              if (!firstVisit(*it)) continue;
               const Box& b = g_.boxes()[*it];
               double t0, t1;
               int f;
@@ -587,17 +577,12 @@ void Renderer::scan(const LaserSpec& spec, double x, double y, double z, double 
     const double a = yaw + out->angle_min + i * out->angle_increment;
     const double ex = std::cos(a), ey = std::sin(a);
     double best = kInf;
-    ++stamp_;
-    if (stamp_ == 0) {
-      std::fill(box_stamp_.begin(), box_stamp_.end(), 0);
-      stamp_ = 1;
-    }
+    newRay();
     walkCells(g_, x, y, ex, ey, 0.0, spec.max_range, [&](int cx, int cy, double sa, double sb, int) {
       if (best <= sa) return false;
       if (z <= Hw && g_.wallCell(cx, cy)) best = std::min(best, sa);
       for (const uint32_t* it = g_.cellBoxesBegin(cx, cy); it != g_.cellBoxesEnd(cx, cy); ++it) {
-        if (box_stamp_[*it] == stamp_) continue;
-        box_stamp_[*it] = stamp_;
+        if (!firstVisit(*it)) continue;
         const Box& b = g_.boxes()[*it];
         if (z < b.zmin() || z > b.zmax()) continue;
         double t0, t1;

@@ -8,6 +8,7 @@
 // many keypoints on textured surfaces and few on plain ones.
 #pragma once
 
+#include <algorithm>
 #include <climits>
 #include <cstdint>
 #include <vector>
@@ -106,6 +107,18 @@ class Renderer {
   std::vector<uint8_t> floor_tex_;
   int floor_i0_ = 0, floor_j0_ = 0, floor_nx_ = 0, floor_ny_ = 0;
   const WorldGeometry& g_;
+  // Each box is tested once per ray: a ray gets a new stamp, a box remembers the last one.
+  void newRay() {
+    if (++stamp_ == 0) {  // wrapped: reset the stamps
+      std::fill(box_stamp_.begin(), box_stamp_.end(), 0);
+      stamp_ = 1;
+    }
+  }
+  bool firstVisit(uint32_t box) {
+    if (box_stamp_[box] == stamp_) return false;
+    box_stamp_[box] = stamp_;
+    return true;
+  }
   std::vector<uint32_t> box_stamp_;
   uint32_t stamp_ = 0;
   std::vector<Interval> intervals_;
