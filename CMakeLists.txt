@@ -9,19 +9,20 @@ endif()
 option(ACSLAM_WERROR "Treat warnings in project code as errors" OFF)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs rosgraph_msgs
+  roscpp roslib pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs rosgraph_msgs
   tf2_msgs)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
+find_package(ompl REQUIRED)  # Debian's ompl.pc is broken (-std=c++14, a NOTFOUND path): use the CMake config
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED tinyxml2)
 pkg_check_modules(ODE REQUIRED ode)  # ODE has no CMake config; Debian builds it in double precision
 
 catkin_package(
-  INCLUDE_DIRS core/include plugins/include ros/include sim_ode/include
-  LIBRARIES acslam_core acslam_plugin_algorithms acslam_ros acslam_sim
+  INCLUDE_DIRS core/include plugins/include ros/include sim_ode/include experiment/include
+  LIBRARIES acslam_core acslam_plugin_algorithms acslam_ros acslam_sim acslam_experiment
   CATKIN_DEPENDS roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs
                  rosgraph_msgs tf2_msgs)
 
@@ -31,10 +32,10 @@ if(ACSLAM_WERROR)
 endif()
 
 # Third-party headers are SYSTEM so that -Wall -Wextra applies to project code only.
-include_directories(core/include plugins/include ros/include sim_ode/include)
+include_directories(core/include plugins/include ros/include sim_ode/include experiment/include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR}
                     ${YAML_CPP_INCLUDE_DIR} ${TINYXML2_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS}
-                    ${OCTOMAP_INCLUDE_DIRS})
+                    ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 
 # --- core: plain C++, no ROS ---------------------------------------------------------------
 add_library(acslam_core
@@ -48,6 +49,9 @@ add_library(acslam_core
   core/src/slam/rgbd_frame.cpp
   core/src/slam/tracker.cpp
   core/src/slam/uncertainty.cpp
+  core/src/exploration/executor.cpp
+  core/src/exploration/map_measures.cpp
+  core/src/exploration/path_follower.cpp
   core/src/frontier_pipeline.cpp
   core/src/fs_utils.cpp
   core/src/frontier_utils.cpp
@@ -80,23 +84,44 @@ target_link_libraries(acslam_sim_cli acslam_sim)
 add_library(acslam_plugin_algorithms
   plugins/frontier_detectors/opencv_frontier_detector.cpp
   plugins/frontier_detectors/wavefront_frontier_detector.cpp
-  plugins/frontier_filters/basic_filters.cpp)
+  plugins/frontier_filters/basic_filters.cpp
+  plugins/frontier_filters/exploration_filters.cpp
+  plugins/utilities/utilities.cpp
+  plugins/allocators/allocators.cpp
+  plugins/relocalization/relocalization.cpp
+  plugins/planners/ompl_planner.cpp)
 target_compile_options(acslam_plugin_algorithms PRIVATE ${ACSLAM_WARNINGS})
-target_link_libraries(acslam_plugin_algorithms acslam_core)
+target_link_libraries(acslam_plugin_algorithms acslam_core ${OMPL_LIBRARIES})
 
 add_library(acslam_frontier_detectors plugins/glue/frontier_detectors_export.cpp)
 add_library(acslam_frontier_filters plugins/glue/frontier_filters_export.cpp)
-foreach(lib acslam_frontier_detectors acslam_frontier_filters)
+add_library(acslam_utility_functions plugins/glue/utility_functions_export.cpp)
+add_library(acslam_goal_allocators plugins/glue/goal_allocators_export.cpp)
+add_library(acslam_relocalization_policies plugins/glue/relocalization_policies_export.cpp)
+add_library(acslam_path_planners plugins/glue/path_planners_export.cpp)
+set(ACSLAM_PLUGIN_LIBS acslam_frontier_detectors acslam_frontier_filters acslam_utility_functions
+    acslam_goal_allocators acslam_relocalization_policies acslam_path_planners)
+foreach(lib ${ACSLAM_PLUGIN_LIBS})
   target_compile_options(${lib} PRIVATE ${ACSLAM_WARNINGS})
   target_link_libraries(${lib} acslam_plugin_algorithms ${catkin_LIBRARIES})
 endforeach()
-set(ACSLAM_PLUGIN_LIBS acslam_frontier_detectors acslam_frontier_filters)
+
+# --- experiment: simulator + SLAM + executor, plain C++ ---------------------------------------
+add_library(acslam_experiment experiment/src/runner.cpp)
+target_compile_options(acslam_experiment PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_experiment acslam_sim acslam_core ${OpenCV_LIBS} yaml-cpp)
 
 # --- ROS glue --------------------------------------------------------------------------------
 add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp ros/src/sim_conversions.cpp
-  ros/src/slam_conversions.cpp)
+  ros/src/slam_conversions.cpp ros/src/experiment_launcher.cpp)
 target_compile_options(acslam_ros PRIVATE ${ACSLAM_WARNINGS})
-target_link_libraries(acslam_ros acslam_sim acslam_core ${catkin_LIBRARIES})
+target_link_libraries(acslam_ros acslam_experiment acslam_sim acslam_core ${catkin_LIBRARIES})
+
+add_executable(acslam_experiment_cli tools/experiment_main.cpp)
+set_target_properties(acslam_experiment_cli PROPERTIES OUTPUT_NAME acslam_experiment)
+target_compile_options(acslam_experiment_cli PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_experiment_cli acslam_ros ${catkin_LIBRARIES})
+add_dependencies(acslam_experiment_cli ${ACSLAM_PLUGIN_LIBS})
 
 add_executable(acslam_cli tools/cli_main.cpp)
 target_compile_options(acslam_cli PRIVATE ${ACSLAM_WARNINGS})
@@ -110,11 +135,11 @@ add_executable(sim_ode ros/nodes/sim_ode_node.cpp)
 target_compile_options(sim_ode PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(sim_ode acslam_ros acslam_sim ${catkin_LIBRARIES})
 
-install(TARGETS acslam_core acslam_ros acslam_sim acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
+install(TARGETS acslam_core acslam_ros acslam_sim acslam_experiment acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS acslam_cli acslam_sim_cli frontier_node sim_ode RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY core/include/ plugins/include/ ros/include/ sim_ode/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(TARGETS acslam_cli acslam_sim_cli acslam_experiment_cli frontier_node sim_ode RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY core/include/ plugins/include/ ros/include/ sim_ode/include/ experiment/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY plugin_descriptions launch config maps worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # --- tests -----------------------------------------------------------------------------------
@@ -125,7 +150,8 @@ if(CATKIN_ENABLE_TESTING)
       ACSLAM_SOURCE_DIR="${ACSLAM_REAL_SOURCE_DIR}"
       ACSLAM_SHARED_DIR="${ACSLAM_REAL_SOURCE_DIR}/../shared")
   # Algorithm tests: plain gtest, no ROS master, no pluginlib.
-  foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty test_pose_graph)
+  foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty test_pose_graph
+            test_exploration_plugins)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})

@@ -13,6 +13,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <depend>roscpp</depend>
+  <depend>roslib</depend>
   <depend>pluginlib</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
@@ -37,5 +38,9 @@
   <export>
     <acslam plugin="${prefix}/plugin_descriptions/frontier_detectors.xml"/>
     <acslam plugin="${prefix}/plugin_descriptions/frontier_filters.xml"/>
+    <acslam plugin="${prefix}/plugin_descriptions/utility_functions.xml"/>
+    <acslam plugin="${prefix}/plugin_descriptions/goal_allocators.xml"/>
+    <acslam plugin="${prefix}/plugin_descriptions/relocalization_policies.xml"/>
+    <acslam plugin="${prefix}/plugin_descriptions/path_planners.xml"/>
   </export>
 </package>

@@ -43,8 +43,11 @@ inline void writeFile(const std::string& path, const std::string& text) {
 
 // The catalog of this package's plugin descriptions, read directly (no pluginlib).
 inline acslam::PluginCatalog packageCatalog() {
-  return acslam::PluginCatalog::fromXmlFiles({sourceDir() + "/plugin_descriptions/frontier_detectors.xml",
-                                              sourceDir() + "/plugin_descriptions/frontier_filters.xml"});
+  std::vector<std::string> files;
+  for (const char* f : {"frontier_detectors", "frontier_filters", "utility_functions", "goal_allocators",
+                        "relocalization_policies", "path_planners"})
+    files.push_back(sourceDir() + "/plugin_descriptions/" + f + ".xml");
+  return acslam::PluginCatalog::fromXmlFiles(files);
 }
 
 // Grid from rows of characters, first string = top row: '.' free, '#' occupied, '?' unknown.

@@ -53,7 +53,9 @@ TEST(PluginCatalog, ReadsPackageDescriptions) {
   EXPECT_EQ(cat.typeNames("acslam::FrontierDetector"),
             (std::vector<std::string>{"acslam::OpenCvFrontierDetector", "acslam::WavefrontFrontierDetector"}));
   EXPECT_EQ(cat.typeNames("acslam::FrontierFilter"),
-            (std::vector<std::string>{"acslam::MinSizeFilter", "acslam::PassThroughFilter"}));
+            (std::vector<std::string>{"acslam::BlacklistFilter", "acslam::IouFrontierFilter", "acslam::MergePointsFilter",
+                                      "acslam::MinSizeFilter", "acslam::PassThroughFilter"}));
+  EXPECT_EQ(cat.typeNames("acslam::PathPlanner"), (std::vector<std::string>{"acslam::OmplPlanner"}));
   const auto* d = cat.find("acslam::FrontierFilter", "acslam::MinSizeFilter");
   ASSERT_NE(d, nullptr);
   ASSERT_NE(d->findParam("min_size"), nullptr);

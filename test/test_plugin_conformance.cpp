@@ -3,6 +3,8 @@
 // a real map without error. A declared plugin of an interface without a runner here fails.
 #include <set>
 
+#include <cmath>
+
 #include "acslam/errors.h"
 #include "acslam/map_io.h"
 #include "acslam/map_tools.h"
@@ -101,8 +103,51 @@ TEST_F(Conformance, EveryPluginRunsWithDefaultsOnEmptyAndRealMaps) {
           auto* fil = static_cast<FrontierFilter*>(plugin.get());
           Frontiers out;
           ASSERT_NO_THROW(out = fil->filter(ctx, {}));
-          EXPECT_TRUE(out.empty());
+          // only a filter that adds points of its own (the IoU map's frontiers) may return some
+          if (d->type != "acslam::IouFrontierFilter") {
+            EXPECT_TRUE(out.empty());
+          }
           ASSERT_NO_THROW(out = fil->filter(ctx, m == &maps_->house ? house_frontiers : Frontiers{}));
+        } else if (slot.base_class == "acslam::UtilityFunction") {
+          auto* u = static_cast<UtilityFunction*>(plugin.get());
+          std::vector<GoalCandidate> c;
+          for (const auto& f : house_frontiers) c.push_back({f, {}, true});
+          ASSERT_NO_THROW(u->score(ctx, c));
+          for (const auto& g : c) EXPECT_FALSE(std::isnan(g.utility));
+        } else if (slot.base_class == "acslam::GoalAllocator") {
+          auto* a = static_cast<GoalAllocator*>(plugin.get());
+          std::vector<GoalCandidate> c;
+          for (std::size_t k = 0; k < house_frontiers.size(); ++k) c.push_back({house_frontiers[k], {}, true, double(k)});
+          std::vector<GoalAssignment> out;
+          ASSERT_NO_THROW(out = a->allocate(ctx, {c}));
+          ASSERT_EQ(out.size(), 1u);
+          ASSERT_TRUE(out[0].goal);  // the first request always gets a goal
+          bool among = false;
+          for (const auto& g : c) among |= distance(g.frontier.point, *out[0].goal) < 1e-9;
+          EXPECT_TRUE(among);
+          ASSERT_NO_THROW(out = a->allocate(ctx, {{}}));
+          EXPECT_FALSE(out[0].goal);
+        } else if (slot.base_class == "acslam::RelocalizationPolicy") {
+          auto* r = static_cast<RelocalizationPolicy*>(plugin.get());
+          ExplorationContext lost = ctx;
+          lost.robots[0].slam_state = SlamState::Lost;
+          lost.saved_goals = {{maps_->start.x + 2.0, maps_->start.y}};
+          ASSERT_NO_THROW(r->decide(ctx));
+          ASSERT_NO_THROW(r->decide(lost));
+        } else if (slot.base_class == "acslam::PathPlanner") {
+          auto* pl = static_cast<PathPlanner*>(plugin.get());
+          PlanResult res;
+          const Pose2D s0{maps_->start.x, maps_->start.y, 0.0};
+          ASSERT_NO_THROW(res = pl->plan(*m, s0, s0));
+          if (m == &maps_->house) {
+            const Point2D g = house_frontiers.front().point;
+            ASSERT_NO_THROW(res = pl->plan(*m, s0, {g.x, g.y, 0}));
+            EXPECT_EQ(res.status, PlanStatus::Solved) << toString(res.status);
+            if (res.ok()) {
+              EXPECT_NEAR(res.path.front().x, maps_->start.x, 1e-9);
+              EXPECT_LT(distance(res.path.back().position(), g), 0.6);
+            }
+          }
         } else {
           ADD_FAILURE() << "no conformance runner for interface " << slot.base_class;
         }

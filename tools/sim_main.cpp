@@ -311,8 +311,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     p.orb.features = 300;
     p.tracker.reanchor_after_frames = 25;  // 5 s of LOST at 5 Hz
     if (r.type == AgentType::Uav) {
-      p.mapper.z_min = 1.0;
-      p.mapper.z_max = 100.0;
+      // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude
+      p.mapper.z_min = 1.0 - r.altitude;
+      p.mapper.z_max = 100.0 - r.altitude;
       p.mapper.max_range = 8.0;
       p.mapper.resolution = 0.10;  // as the authors' octomap_server; the UAV's rays are long
     }

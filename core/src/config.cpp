@@ -76,6 +76,8 @@ const std::vector<SlotSpec>& standardSlots() {
   static const std::vector<SlotSpec> slots = {
       {"frontier_detectors", "acslam::FrontierDetector", -1, "frontier detectors; their outputs are united"},
       {"frontier_filters", "acslam::FrontierFilter", -1, "ordered filter chain applied to the detected frontiers"},
+      {"server_filters", "acslam::FrontierFilter", -1,
+       "filter chain the central server applies to the union of every robot's filtered frontiers"},
       {"utility_functions", "acslam::UtilityFunction", -1, "utilities scoring each candidate; summed"},
       {"goal_allocators", "acslam::GoalAllocator", 1, "chooses goals for the team"},
       {"relocalization_policies", "acslam::RelocalizationPolicy", 1, "decides when and where to re-localize"},

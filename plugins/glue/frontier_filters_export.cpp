@@ -5,3 +5,9 @@
 
 PLUGINLIB_EXPORT_CLASS(acslam::MinSizeFilter, acslam::FrontierFilter)
 PLUGINLIB_EXPORT_CLASS(acslam::PassThroughFilter, acslam::FrontierFilter)
+
+#include "acslam/plugins/exploration_filters.h"
+
+PLUGINLIB_EXPORT_CLASS(acslam::IouFrontierFilter, acslam::FrontierFilter)
+PLUGINLIB_EXPORT_CLASS(acslam::MergePointsFilter, acslam::FrontierFilter)
+PLUGINLIB_EXPORT_CLASS(acslam::BlacklistFilter, acslam::FrontierFilter)

@@ -96,6 +96,7 @@ LoadedPlugins PluginHost::load(const PipelineConfig& cfg) {
   out.loaders = loaders_;
   loadSlot(loaders_->detectors, cfg, "frontier_detectors", &out.detectors, &out.summary);
   loadSlot(loaders_->filters, cfg, "frontier_filters", &out.filters, &out.summary);
+  loadSlot(loaders_->filters, cfg, "server_filters", &out.server_filters, &out.summary);
   loadSlot(loaders_->utilities, cfg, "utility_functions", &out.utilities, &out.summary);
   loadSlot(loaders_->allocators, cfg, "goal_allocators", &out.allocators, &out.summary);
   loadSlot(loaders_->relocalization, cfg, "relocalization_policies", &out.relocalization, &out.summary);

@@ -64,6 +64,7 @@ struct ExplorationContext {
   const GridMap* iou_map = nullptr;       // overlap of the ground robots' maps
   std::vector<Point2D> assigned_goals;    // every goal issued so far, all robots, in order
   std::vector<Point2D> saved_goals;       // goals this robot reached (re-localization targets)
+  std::vector<Point2D> blacklist;         // goals this robot failed to reach (no progress, timeout, no path)
   CameraModel camera;
   double time = 0.0;                      // sim time, s
 

@@ -18,6 +18,9 @@ struct GoalCandidate {
   Path path;              // planned path from the robot to frontier.point (empty if none)
   bool reachable = false; // the planner found a path
   double utility = -std::numeric_limits<double>::infinity();
+  // Set by the executor before each utility runs: the weighted sum of the utilities listed
+  // before it (0 for the first), for terms scaled to the others (the paper's eta = 10^k).
+  double prior_utility = 0.0;
 };
 
 class UtilityFunction : public Plugin {

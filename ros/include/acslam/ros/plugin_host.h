@@ -31,6 +31,7 @@ struct LoadedPlugins {
   std::shared_ptr<void> loaders;  // declared first: destroyed after the plugins
   std::vector<PluginPtr<FrontierDetector>> detectors;
   std::vector<PluginPtr<FrontierFilter>> filters;
+  std::vector<PluginPtr<FrontierFilter>> server_filters;
   std::vector<PluginPtr<UtilityFunction>> utilities;
   std::vector<PluginPtr<GoalAllocator>> allocators;
   std::vector<PluginPtr<RelocalizationPolicy>> relocalization;

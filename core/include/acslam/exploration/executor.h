@@ -1,0 +1,145 @@
+// Executor: the exploration loop of the whole team, plain C++, lockstep with whatever feeds it
+// (the simulator runner, or the ROS nodes). Per decision cycle (every decision_period of sim
+// time) and ground robot: its map in the common frame -> frontier detectors (union) -> local
+// filter chain -> [server] union of every robot's latest filtered list -> server filters
+// (merge points) -> a path to each candidate (PathPlanner) -> utilities (weighted sum) ->
+// GoalAllocator -> the path follower. The relocalization policy is consulted every cycle.
+// Between cycles, control() turns the path into velocity commands and watches the goal:
+// reached -> saved goal; no progress, timeout or no path -> blacklist, new goal. A robot that
+// gets no goal turns in place once and asks again, so exploration never stops while a
+// frontier may still appear. UAVs only contribute their maps.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "acslam/exploration/path_follower.h"
+#include "acslam/exploration_context.h"
+#include "acslam/frontier_detector.h"
+#include "acslam/frontier_filter.h"
+#include "acslam/goal_allocator.h"
+#include "acslam/mapping/grid_merge.h"
+#include "acslam/path_planner.h"
+#include "acslam/relocalization_policy.h"
+#include "acslam/utility_function.h"
+
+namespace acslam {
+
+struct ExecutorParams {
+  double decision_period = 1.0;      // s of sim time between decision cycles
+  double replan_period = 4.0;        // s between re-plans of the goal being followed
+  double goal_timeout = 90.0;        // s to reach a goal before it is blacklisted
+  double progress_window = 15.0;     // s in which the distance to the goal must fall ...
+  double progress_min = 0.25;        // ... by this much (m), else the goal is blacklisted
+  double blacklist_expiry = 180.0;   // s after which a blacklisted point may be chosen again
+  double min_goal_distance = 0.25;   // m: candidates closer to the robot are dropped
+  double explored_radius = 0.3;      // m: a goal whose disc has no unknown cell left is done
+  double turn_rate = 0.8;            // rad/s of the turn in place when no goal is found
+  PathFollowerParams follower;
+};
+
+// An agent of the team and where its SLAM frame sits in the common frame (robot_0's start
+// frame), from the known initial relative poses, as the paper's map merger uses them.
+struct AgentSpec {
+  std::string name;
+  bool is_uav = false;
+  Pose2D start;  // common <- agent's SLAM frame
+};
+
+// What the executor reads of an agent at a cycle or a control step. Everything is the agent's
+// own estimate (SLAM, its map, its scan): never ground truth.
+struct AgentInput {
+  Pose2D pose;                           // SLAM base pose in the agent's SLAM frame
+  SlamState state = SlamState::NotInitialized;
+  double dopt = 0.0;
+  const GridMap* grid = nullptr;         // the agent's projected grid, in its SLAM frame
+  const PoseGraphView* graph = nullptr;  // may be null
+  RangeScan scan;                        // for control(); may be empty
+};
+
+struct ExecutorPlugins {
+  std::vector<FrontierDetector*> detectors;
+  std::vector<FrontierFilter*> filters;         // per robot
+  std::vector<FrontierFilter*> server_filters;  // on the union of all robots' lists
+  std::vector<std::pair<UtilityFunction*, double>> utilities;  // with weights
+  GoalAllocator* allocator = nullptr;
+  RelocalizationPolicy* relocalization = nullptr;  // may be null (no re-localization)
+  PathPlanner* planner = nullptr;
+};
+
+enum class RobotMode { Idle, Exploring, Relocalizing, TurningInPlace };
+const char* toString(RobotMode m);
+
+struct RobotRecord {
+  RobotMode mode = RobotMode::Idle;
+  Point2D goal;
+  bool has_goal = false;
+  Path path;
+  double goal_since = 0, last_plan = 0, progress_since = 0, best_distance = 0;
+  double turn_accumulated = 0, last_yaw = 0;
+  Frontiers latest;                      // its latest locally filtered frontiers
+  std::vector<Point2D> saved_goals;
+  std::vector<std::pair<Point2D, double>> blacklist;  // point, time
+  std::vector<Point2D> goals_issued;
+  int relocalizations = 0, goals_reached = 0, goals_failed = 0, no_goal_turns = 0;
+  std::string last_event;
+};
+
+// Wall time of the last decision cycle, per stage (ms).
+struct CycleTiming {
+  double maps = 0, detect_filter = 0, server_filters = 0, planning_utility = 0, allocation = 0, relocalization = 0, total = 0;
+};
+
+class Executor {
+ public:
+  Executor(std::vector<AgentSpec> team, ExecutorPlugins plugins, ExecutorParams params = {});
+
+  // Runs a decision cycle if one is due at time t (first at t = 0); returns whether it ran.
+  // `inputs` has one entry per agent (UAVs: grid and pose only).
+  bool maybeDecide(double t, const std::vector<AgentInput>& inputs);
+  // Velocity command for ground robot `agent` at time t from its current input.
+  VelocityCommand control(std::size_t agent, double t, const AgentInput& input);
+
+  const std::vector<AgentSpec>& team() const { return team_; }
+  const RobotRecord& record(std::size_t agent) const { return records_.at(agent); }
+  // Maps of the last cycle, in the common frame.
+  const GridMap& groundMap() const { return ground_map_; }  // merged map of the ground robots
+  const GridMap& teamMap() const { return team_map_; }      // ground robots and UAVs
+  const IouMap& iou() const { return iou_; }
+  const GridMap& localMap(std::size_t agent) const { return local_.at(agent); }
+  Pose2D commonPose(std::size_t agent, const Pose2D& slam_pose) const;
+
+  long cycles() const { return cycles_; }
+  long frontiersDetected() const { return detected_total_; }      // summed over cycles and robots
+  long frontiersAfterFilters() const { return filtered_total_; }  // after the local chain
+  long frontiersAfterServer() const { return server_total_; }     // after the server filters
+  const CycleTiming& lastTiming() const { return timing_; }
+  const std::vector<CycleTiming>& timings() const { return timings_; }
+
+ private:
+  void updateMaps(const std::vector<AgentInput>& in);
+  ExplorationContext context(std::size_t agent, const std::vector<AgentInput>& in) const;
+  void consultRelocalization(std::size_t i, double t, const std::vector<AgentInput>& in);
+  void startGoal(std::size_t i, double t, const Point2D& goal, Path path, RobotMode mode);
+  enum class GoalOutcome { Reached, Failed, Abandoned };
+  void finishGoal(std::size_t i, double t, GoalOutcome outcome, const std::string& why);
+  void startTurn(std::size_t i, const Pose2D& pose);
+
+  std::vector<AgentSpec> team_;
+  ExecutorPlugins plugins_;
+  ExecutorParams params_;
+  std::vector<RobotRecord> records_;
+  std::vector<PathFollower> followers_;
+  std::vector<GridMap> local_;
+  GridMap ground_map_, team_map_;
+  IouMap iou_;
+  std::vector<Point2D> assigned_;  // every goal issued, all robots, in order
+  double next_cycle_ = 0.0;
+  double now_ = 0.0;
+  long cycles_ = 0, detected_total_ = 0, filtered_total_ = 0, server_total_ = 0;
+  CycleTiming timing_;
+  std::vector<CycleTiming> timings_;
+};
+
+}  // namespace acslam

@@ -1,0 +1,359 @@
+#include "acslam/exploration/executor.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "acslam/errors.h"
+#include "acslam/exploration/map_measures.h"
+#include "acslam/frontier_pipeline.h"
+
+namespace acslam {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+Pose2D compose(const Pose2D& a, const Pose2D& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, std::remainder(a.yaw + b.yaw, 2 * M_PI)};
+}
+
+}  // namespace
+
+const char* toString(RobotMode m) {
+  switch (m) {
+    case RobotMode::Idle: return "idle";
+    case RobotMode::Exploring: return "exploring";
+    case RobotMode::Relocalizing: return "relocalizing";
+    case RobotMode::TurningInPlace: return "turning";
+  }
+  return "?";
+}
+
+Executor::Executor(std::vector<AgentSpec> team, ExecutorPlugins plugins, ExecutorParams params)
+    : team_(std::move(team)), plugins_(std::move(plugins)), params_(params) {
+  if (team_.empty()) throw PluginError("executor: the team is empty");
+  if (!plugins_.allocator) throw PluginError("executor: no goal allocator (slot goal_allocators)");
+  if (!plugins_.planner) throw PluginError("executor: no path planner (slot path_planners)");
+  if (plugins_.detectors.empty()) throw PluginError("executor: no frontier detector (slot frontier_detectors)");
+  records_.resize(team_.size());
+  followers_.assign(team_.size(), PathFollower(params_.follower));
+  local_.resize(team_.size());
+}
+
+Pose2D Executor::commonPose(std::size_t agent, const Pose2D& slam_pose) const {
+  return compose(team_.at(agent).start, slam_pose);
+}
+
+void Executor::updateMaps(const std::vector<AgentInput>& in) {
+  std::vector<GridInFrame> ground, all;
+  std::vector<const GridMap*> ground_maps;
+  for (std::size_t i = 0; i < team_.size(); ++i) {
+    if (!in[i].grid || in[i].grid->empty()) {
+      local_[i] = GridMap();
+      continue;
+    }
+    // The grid re-expressed in the common frame: same cells, origin composed with the start pose.
+    const GridMap& g = *in[i].grid;
+    local_[i] = GridMap(g.width(), g.height(), g.resolution(), compose(team_[i].start, g.origin()));
+    local_[i].data() = g.data();
+    all.push_back({&local_[i], {}});
+    if (!team_[i].is_uav) {
+      ground.push_back({&local_[i], {}});
+      ground_maps.push_back(&local_[i]);
+    }
+  }
+  ground_map_ = ground.empty() ? GridMap() : mergeGrids(ground);
+  team_map_ = all.empty() ? GridMap() : mergeGrids(all);
+  iou_ = ground_maps.size() >= 2 ? computeIou(ground_maps) : IouMap();
+}
+
+ExplorationContext Executor::context(std::size_t agent, const std::vector<AgentInput>& in) const {
+  ExplorationContext c;
+  c.robot = static_cast<int>(agent);
+  c.time = now_;
+  for (std::size_t i = 0; i < team_.size(); ++i) {
+    RobotState r;
+    r.name = team_[i].name;
+    r.pose = commonPose(i, in[i].pose);
+    r.is_uav = team_[i].is_uav;
+    r.has_goal = records_[i].has_goal;
+    r.goal = records_[i].goal;
+    r.slam_state = in[i].state;
+    r.dopt = in[i].dopt;
+    r.local_map = local_[i].empty() ? nullptr : &local_[i];
+    r.pose_graph = in[i].graph;
+    c.robots.push_back(r);
+  }
+  c.merged_map = ground_map_.empty() ? nullptr : &ground_map_;
+  c.iou_map = iou_.map.empty() ? nullptr : &iou_.map;
+  c.assigned_goals = assigned_;
+  const RobotRecord& rec = records_[agent];
+  c.saved_goals = rec.saved_goals;
+  for (const auto& [p, t] : rec.blacklist) c.blacklist.push_back(p);
+  return c;
+}
+
+void Executor::startGoal(std::size_t i, double t, const Point2D& goal, Path path, RobotMode mode) {
+  RobotRecord& r = records_[i];
+  r.mode = mode;
+  r.goal = goal;
+  r.has_goal = true;
+  r.path = path;
+  r.goal_since = r.last_plan = r.progress_since = t;
+  r.best_distance = std::numeric_limits<double>::infinity();
+  followers_[i].setPath(std::move(path));
+  if (mode == RobotMode::Exploring) {
+    r.goals_issued.push_back(goal);
+    assigned_.push_back(goal);
+  }
+}
+
+void Executor::finishGoal(std::size_t i, double t, GoalOutcome outcome, const std::string& why) {
+  RobotRecord& r = records_[i];
+  if (outcome == GoalOutcome::Reached) {
+    r.saved_goals.push_back(r.goal);  // algorithm 3 also appends the re-localization goal
+    ++r.goals_reached;
+  } else if (outcome == GoalOutcome::Failed && r.mode == RobotMode::Exploring) {
+    r.blacklist.emplace_back(r.goal, t);
+    ++r.goals_failed;
+  }
+  r.last_event = why;
+  r.mode = RobotMode::Idle;
+  r.has_goal = false;
+  r.path.clear();
+  followers_[i].clear();
+}
+
+void Executor::startTurn(std::size_t i, const Pose2D& pose) {
+  RobotRecord& r = records_[i];
+  r.mode = RobotMode::TurningInPlace;
+  r.turn_accumulated = 0;
+  r.last_yaw = pose.yaw;
+  r.has_goal = false;
+  ++r.no_goal_turns;
+}
+
+void Executor::consultRelocalization(std::size_t i, double t, const std::vector<AgentInput>& in) {
+  if (!plugins_.relocalization) return;
+  const ExplorationContext ctx = context(i, in);
+  RelocalizationDecision d;
+  try {
+    d = plugins_.relocalization->decide(ctx);
+  } catch (const std::exception& e) {
+    throw PluginError("relocalization policy '" + plugins_.relocalization->id() + "': " + e.what());
+  }
+  RobotRecord& r = records_[i];
+  if (d.action == RelocalizationDecision::Action::None) return;
+  const Pose2D pose = ctx.self().pose;
+  if (d.action == RelocalizationDecision::Action::TurnInPlace) {
+    followers_[i].clear();
+    startTurn(i, pose);
+    --r.no_goal_turns;  // counted as a re-localization, not as a missing goal
+    ++r.relocalizations;
+    r.last_event = "relocalize: turn in place (" + d.reason + ")";
+    return;
+  }
+  const PlanResult plan = plugins_.planner->plan(ground_map_, pose, d.target);
+  if (!plan.ok()) {
+    r.last_event = "relocalization target unreachable (" + std::string(toString(plan.status)) + ")";
+    return;
+  }
+  startGoal(i, t, d.target.position(), plan.path, RobotMode::Relocalizing);
+  ++r.relocalizations;
+  r.last_event = "relocalize (" + d.reason + ")";
+}
+
+bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
+  if (in.size() != team_.size()) throw PluginError("executor: inputs for " + std::to_string(in.size()) +
+                                                   " agents, the team has " + std::to_string(team_.size()));
+  if (t + 1e-9 < next_cycle_) return false;
+  while (next_cycle_ <= t + 1e-9) next_cycle_ += params_.decision_period;
+  now_ = t;
+  ++cycles_;
+  CycleTiming tm;
+  const auto t_cycle = Clock::now();
+  auto t0 = Clock::now();
+  updateMaps(in);
+  tm.maps = msSince(t0);
+
+  std::vector<std::size_t> ground;
+  for (std::size_t i = 0; i < team_.size(); ++i)
+    if (!team_[i].is_uav) ground.push_back(i);
+
+  for (std::size_t i : ground) {
+    RobotRecord& r = records_[i];
+    auto& bl = r.blacklist;
+    bl.erase(std::remove_if(bl.begin(), bl.end(), [&](const auto& e) { return t - e.second > params_.blacklist_expiry; }),
+             bl.end());
+    // a goal whose surroundings someone has mapped meanwhile is done (not saved: not visited)
+    if (r.mode == RobotMode::Exploring && !ground_map_.empty() &&
+        unknownFractionDisc(ground_map_, r.goal, params_.explored_radius) == 0.0) {
+      finishGoal(i, t, GoalOutcome::Abandoned, "goal area explored");
+    }
+  }
+  t0 = Clock::now();
+  for (std::size_t i : ground)
+    if (records_[i].mode == RobotMode::Idle || records_[i].mode == RobotMode::Exploring) consultRelocalization(i, t, in);
+  tm.relocalization = msSince(t0);
+
+  t0 = Clock::now();
+  for (std::size_t i : ground) {
+    const auto res = runFrontierPipeline(context(i, in), plugins_.detectors, plugins_.filters);
+    detected_total_ += static_cast<long>(res.detected.size());
+    filtered_total_ += static_cast<long>(res.filtered.size());
+    records_[i].latest = res.filtered;
+  }
+  tm.detect_filter = msSince(t0);
+
+  std::vector<std::size_t> requesters;
+  for (std::size_t i : ground)
+    if (records_[i].mode == RobotMode::Idle) requesters.push_back(i);
+  if (!requesters.empty()) {
+    Frontiers all;
+    for (std::size_t i : ground) all.insert(all.end(), records_[i].latest.begin(), records_[i].latest.end());
+    std::vector<std::vector<GoalCandidate>> candidates(team_.size());
+    for (std::size_t i : requesters) {
+      const ExplorationContext ctx = context(i, in);
+      t0 = Clock::now();
+      Frontiers list = all;
+      for (FrontierFilter* f : plugins_.server_filters) {
+        try {
+          list = f->filter(ctx, std::move(list));
+        } catch (const std::exception& e) {
+          throw PluginError("server filter '" + f->id() + "': " + e.what());
+        }
+      }
+      server_total_ += static_cast<long>(list.size());
+      tm.server_filters += msSince(t0);
+      t0 = Clock::now();
+      const Pose2D pose = ctx.self().pose;
+      auto& cands = candidates[i];
+      for (const Frontier& f : list) {
+        if (distance(f.point, pose.position()) < params_.min_goal_distance) continue;
+        GoalCandidate c;
+        c.frontier = f;
+        const PlanResult plan =
+            plugins_.planner->plan(ground_map_, pose, {f.point.x, f.point.y, std::atan2(f.point.y - pose.y, f.point.x - pose.x)});
+        if (!plan.ok()) records_[i].blacklist.emplace_back(f.point, t);  // not offered again until it expires
+        c.reachable = plan.ok();
+        c.path = plan.path;
+        c.utility = 0.0;
+        cands.push_back(std::move(c));
+      }
+      std::vector<double> sum(cands.size(), 0.0);
+      for (const auto& [u, w] : plugins_.utilities) {
+        for (std::size_t k = 0; k < cands.size(); ++k) cands[k].prior_utility = sum[k];
+        try {
+          u->score(ctx, cands);
+        } catch (const std::exception& e) {
+          throw PluginError("utility '" + u->id() + "': " + e.what());
+        }
+        for (std::size_t k = 0; k < cands.size(); ++k) sum[k] += w * cands[k].utility;
+      }
+      for (std::size_t k = 0; k < cands.size(); ++k) {
+        cands[k].utility = cands[k].reachable && !std::isnan(sum[k]) ? sum[k] : -std::numeric_limits<double>::infinity();
+        cands[k].prior_utility = 0.0;
+      }
+      tm.planning_utility += msSince(t0);
+    }
+    t0 = Clock::now();
+    std::vector<GoalAssignment> assignment;
+    try {
+      assignment = plugins_.allocator->allocate(context(requesters.front(), in), candidates);
+    } catch (const std::exception& e) {
+      throw PluginError("goal allocator '" + plugins_.allocator->id() + "': " + e.what());
+    }
+    if (assignment.size() != team_.size())
+      throw PluginError("goal allocator '" + plugins_.allocator->id() + "' returned " + std::to_string(assignment.size()) +
+                        " assignments for " + std::to_string(team_.size()) + " agents");
+    tm.allocation = msSince(t0);
+    for (std::size_t i : requesters) {
+      const Pose2D pose = commonPose(i, in[i].pose);
+      const auto& goal = assignment[i].goal;
+      const GoalCandidate* chosen = nullptr;
+      if (goal) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& c : candidates[i]) {
+          const double d = distance(c.frontier.point, *goal);
+          if (c.reachable && d < best) {
+            best = d;
+            chosen = &c;
+          }
+        }
+        if (chosen && best > 1e-6) chosen = nullptr;  // the allocator chose a point that is not a candidate
+      }
+      if (chosen) {
+        startGoal(i, t, chosen->frontier.point, chosen->path, RobotMode::Exploring);
+        records_[i].last_event = "goal";
+      } else if (goal) {
+        const PlanResult plan = plugins_.planner->plan(ground_map_, pose, {goal->x, goal->y, 0.0});
+        if (plan.ok()) startGoal(i, t, *goal, plan.path, RobotMode::Exploring);
+        else startTurn(i, pose);
+      } else {
+        startTurn(i, pose);
+        std::size_t reachable = 0;
+        for (const auto& c : candidates[i]) reachable += c.reachable;
+        records_[i].last_event = "no goal (" + std::to_string(candidates[i].size()) + " candidates, " +
+                                 std::to_string(reachable) + " reachable): turning in place";
+      }
+    }
+  }
+  tm.total = msSince(t_cycle);
+  timing_ = tm;
+  timings_.push_back(tm);
+  return true;
+}
+
+VelocityCommand Executor::control(std::size_t i, double t, const AgentInput& input) {
+  if (team_.at(i).is_uav) return {};
+  RobotRecord& r = records_[i];
+  const Pose2D pose = commonPose(i, input.pose);
+  switch (r.mode) {
+    case RobotMode::Idle:
+      return {};
+    case RobotMode::TurningInPlace: {
+      r.turn_accumulated += std::fabs(std::remainder(pose.yaw - r.last_yaw, 2 * M_PI));
+      r.last_yaw = pose.yaw;
+      if (r.turn_accumulated >= 2 * M_PI) {
+        r.mode = RobotMode::Idle;
+        return {};
+      }
+      return {0.0, params_.turn_rate};
+    }
+    case RobotMode::Exploring:
+    case RobotMode::Relocalizing:
+      break;
+  }
+  PathFollower& f = followers_[i];
+  if (f.reached(pose)) {
+    finishGoal(i, t, GoalOutcome::Reached, r.mode == RobotMode::Exploring ? "goal reached" : "re-localization goal reached");
+    return {};
+  }
+  if (t - r.goal_since > params_.goal_timeout) {
+    finishGoal(i, t, GoalOutcome::Failed, "goal timeout");
+    return {};
+  }
+  const double d = distance(pose.position(), r.goal);
+  if (d < r.best_distance - params_.progress_min || !std::isfinite(r.best_distance)) {
+    r.best_distance = d;
+    r.progress_since = t;
+  } else if (t - r.progress_since > params_.progress_window) {
+    finishGoal(i, t, GoalOutcome::Failed, "no progress");
+    return {};
+  }
+  if (t - r.last_plan >= params_.replan_period && !ground_map_.empty()) {
+    r.last_plan = t;
+    const PlanResult plan = plugins_.planner->plan(ground_map_, pose, {r.goal.x, r.goal.y, 0.0});
+    if (!plan.ok()) {
+      finishGoal(i, t, GoalOutcome::Failed, std::string("no path (") + toString(plan.status) + ")");
+      return {};
+    }
+    r.path = plan.path;
+    f.setPath(plan.path);
+  }
+  return f.update(pose, input.scan);
+}
+
+}  // namespace acslam

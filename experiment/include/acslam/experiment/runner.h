@@ -1,0 +1,78 @@
+// The paper's experiment in one process: the sim_ode world, one AgentSlam per agent (SLAM on
+// its own camera, wheel odometry as the motion prior), the Executor deciding for the ground
+// robots on their SLAM estimates, the UAV flying a lawnmower pattern. Lockstep and
+// deterministic for a given world, method and seed. Ground truth is read only for metrics.
+// Writes into the output folder: timeseries.csv, map.png (merged map, trajectories, goals),
+// summary.json. Plain C++: the plugins are created by the caller (pluginlib or directly).
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "acslam/exploration/executor.h"
+
+namespace acslam {
+namespace experiment {
+
+// Settings of a method preset outside the plugin slots: the `executor:` and `experiment:`
+// sections of the YAML.
+struct Settings {
+  ExecutorParams executor;
+  double control_rate = 20.0;      // Hz of the path follower
+  double slam_rate = 5.0;          // Hz of SLAM on the 10 Hz camera
+  int orb_features = 300;
+  double lawnmower_spacing = 2.0;  // m between the UAV's lines
+  double uav_speed = 1.0;          // m/s
+  double sample_period = 5.0;      // s between rows of timeseries.csv
+};
+
+// Reads the two sections of `root` (either may be absent); throws ConfigError naming the
+// file, section, key and value for an unknown key or a value out of range.
+Settings parseSettings(const YAML::Node& root, const std::string& file);
+// The top-level sections parseSettings() owns (for ConfigOptions::extra_sections).
+const std::vector<std::string>& settingsSections();
+
+struct Options {
+  std::string world;        // world YAML
+  std::string method;       // name written to the summary
+  uint64_t seed = 1;
+  double duration = 900.0;  // s of sim time
+  std::string out;          // output folder (created)
+  bool images = true;
+  int progress_steps = 10;  // progress lines over the run
+};
+
+struct AgentSummary {
+  std::string name;
+  bool is_uav = false;
+  double ate_rmse_m = 0, dopt_final = 0, distance_m = 0;
+  int relocalizations = 0, lost_events = 0, loop_closures = 0, keyframes = 0;
+  int goals_issued = 0, goals_reached = 0, goals_failed = 0;
+};
+
+struct Summary {
+  std::string world, method;
+  uint64_t seed = 1;
+  double duration_s = 0, wall_s = 0, rtf = 0;
+  double coverage_pct = 0, coverage_ground_pct = 0, free_area_m2 = 0;
+  double iou_area_m2 = 0, iou_intersection_m2 = 0, iou_union_m2 = 0;
+  long frontiers_detected_total = 0, frontiers_after_filter_total = 0, frontiers_after_server_total = 0;
+  long decision_cycles = 0;
+  double decision_cycle_ms_median = 0;
+  double mse = 0, ssim = 0, ncc = 0, cs = 0;
+  double peak_rss_mb = 0;
+  std::vector<AgentSummary> agents;
+  std::string toJson() const;
+};
+
+// Runs the experiment; progress lines go to `progress`. Throws acslam::Error subclasses.
+Summary run(const Options& options, const Settings& settings, const ExecutorPlugins& plugins, std::ostream& progress);
+
+// Median per stage over the cycles (ms).
+CycleTiming medianTiming(const std::vector<CycleTiming>& timings);
+
+}  // namespace experiment
+}  // namespace acslam

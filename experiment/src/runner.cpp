@@ -1,0 +1,450 @@
+#include "acslam/experiment/runner.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "acslam/errors.h"
+#include "acslam/fs_utils.h"
+#include "acslam/map_tools.h"
+#include "acslam/metrics/map_quality.h"
+#include "acslam/sim/geometry.h"
+#include "acslam/sim/simulator.h"
+#include "acslam/sim/slam_adapters.h"
+#include "acslam/slam/agent_slam.h"
+
+namespace acslam {
+namespace experiment {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using sim::AgentType;
+
+struct Key {
+  double* value;
+  double min, max;
+  bool integer;
+};
+
+std::string formatNode(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  std::ostringstream o;
+  o << n;
+  return "'" + o.str() + "'";
+}
+
+void readSection(const YAML::Node& root, const std::string& file, const std::string& section,
+                 const std::map<std::string, Key>& keys) {
+  const YAML::Node s = root[section];
+  if (!s) return;
+  const int line = s.Mark().line + 1;
+  if (!s.IsMap()) throw ConfigError(file, "line " + std::to_string(line) + ": '" + section + "' must be a map");
+  for (const auto& kv : s) {
+    const std::string key = kv.first.as<std::string>();
+    const auto it = keys.find(key);
+    const std::string where = "line " + std::to_string(kv.first.Mark().line + 1) + ": " + section + "." + key;
+    if (it == keys.end()) {
+      std::string accepted;
+      for (const auto& [k, v] : keys) accepted += (accepted.empty() ? "" : ", ") + k;
+      throw ConfigError(file, where + ": unknown key (accepted: " + accepted + ")");
+    }
+    double v = 0;
+    try {
+      v = kv.second.as<double>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(file, where + " = " + formatNode(kv.second) + ": not a number");
+    }
+    const Key& k = it->second;
+    if (!(v >= k.min && v <= k.max) || (k.integer && v != std::floor(v))) {
+      std::ostringstream r;
+      r << where << " = " << formatNode(kv.second) << ": out of range [" << k.min << ", " << k.max << "]"
+        << (k.integer ? " (an integer)" : "");
+      throw ConfigError(file, r.str());
+    }
+    *k.value = v;
+  }
+}
+
+double peakRssMb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss / 1024.0;
+}
+
+std::string jsonEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+Pose2D relative(const Pose2D& base, const Pose2D& p) {
+  const double c = std::cos(base.yaw), s = std::sin(base.yaw);
+  const double dx = p.x - base.x, dy = p.y - base.y;
+  return {c * dx + s * dy, -s * dx + c * dy, std::remainder(p.yaw - base.yaw, 2 * M_PI)};
+}
+
+Point2D apply(const Pose2D& T, const Point2D& p) {
+  const double c = std::cos(T.yaw), s = std::sin(T.yaw);
+  return {T.x + c * p.x - s * p.y, T.y + s * p.x + c * p.y};
+}
+
+// Percentage of the reachable free floor (ground truth) that `map` (common frame) knows free.
+double coverage(const GridMap& map, const GridMap& truth, const Pose2D& common_in_world, double free_area) {
+  if (map.empty() || free_area <= 0) return 0.0;
+  const Pose2D world_in_common = relative(common_in_world, {0, 0, 0});
+  long seen = 0;
+  for (int y = 0; y < truth.height(); ++y)
+    for (int x = 0; x < truth.width(); ++x) {
+      if (truth.at(x, y) != 0) continue;
+      Cell c;
+      if (!map.worldToCell(apply(world_in_common, truth.cellCenter(x, y)), &c)) continue;
+      const int8_t v = map.at(c);
+      seen += v >= 0 && v < 25;
+    }
+  return std::min(100.0, 100.0 * seen * truth.cellArea() / free_area);
+}
+
+}  // namespace
+
+const std::vector<std::string>& settingsSections() {
+  static const std::vector<std::string> s = {"executor", "experiment"};
+  return s;
+}
+
+Settings parseSettings(const YAML::Node& root, const std::string& file) {
+  Settings s;
+  ExecutorParams& e = s.executor;
+  PathFollowerParams& f = e.follower;
+  readSection(root, file, "executor",
+              {{"decision_period", {&e.decision_period, 0.05, 60, false}},
+               {"replan_period", {&e.replan_period, 0.1, 600, false}},
+               {"goal_timeout", {&e.goal_timeout, 1, 1e5, false}},
+               {"progress_window", {&e.progress_window, 1, 1e5, false}},
+               {"progress_min", {&e.progress_min, 0, 100, false}},
+               {"blacklist_expiry", {&e.blacklist_expiry, 0, 1e6, false}},
+               {"min_goal_distance", {&e.min_goal_distance, 0, 100, false}},
+               {"explored_radius", {&e.explored_radius, 0, 100, false}},
+               {"turn_rate", {&e.turn_rate, 0.05, 1.5, false}},
+               {"max_speed", {&f.max_speed, 0.01, 0.5, false}},
+               {"max_turn_rate", {&f.max_turn_rate, 0.05, 1.5, false}},
+               {"lookahead", {&f.lookahead, 0.05, 10, false}},
+               {"goal_tolerance", {&f.goal_tolerance, 0.01, 10, false}},
+               {"stop_distance", {&f.stop_distance, 0, 5, false}},
+               {"slow_distance", {&f.slow_distance, 0, 10, false}}});
+  double features = s.orb_features;
+  readSection(root, file, "experiment",
+              {{"control_rate", {&s.control_rate, 1, 100, false}},
+               {"slam_rate", {&s.slam_rate, 0.5, 10, false}},
+               {"orb_features", {&features, 50, 5000, true}},
+               {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
+               {"uav_speed", {&s.uav_speed, 0.05, 10, false}},
+               {"sample_period", {&s.sample_period, 0.1, 3600, false}}});
+  s.orb_features = static_cast<int>(features);
+  if (f.slow_distance < f.stop_distance)
+    throw ConfigError(file, "executor.slow_distance must be >= executor.stop_distance");
+  return s;
+}
+
+CycleTiming medianTiming(const std::vector<CycleTiming>& timings) {
+  CycleTiming m;
+  if (timings.empty()) return m;
+  auto med = [&](double CycleTiming::*field) {
+    std::vector<double> v;
+    for (const auto& t : timings) v.push_back(t.*field);
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  m.maps = med(&CycleTiming::maps);
+  m.detect_filter = med(&CycleTiming::detect_filter);
+  m.server_filters = med(&CycleTiming::server_filters);
+  m.planning_utility = med(&CycleTiming::planning_utility);
+  m.allocation = med(&CycleTiming::allocation);
+  m.relocalization = med(&CycleTiming::relocalization);
+  m.total = med(&CycleTiming::total);
+  return m;
+}
+
+std::string Summary::toJson() const {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(4);
+  o << "{\n  \"world\": \"" << jsonEscape(world) << "\",\n  \"method\": \"" << jsonEscape(method) << "\",\n  \"seed\": " << seed
+    << ",\n  \"duration_s\": " << duration_s << ",\n  \"wall_s\": " << wall_s << ",\n  \"rtf\": " << rtf
+    << ",\n  \"coverage_pct\": " << coverage_pct << ",\n  \"coverage_ground_pct\": " << coverage_ground_pct
+    << ",\n  \"free_area_m2\": " << free_area_m2 << ",\n  \"iou_area_m2\": " << iou_area_m2
+    << ",\n  \"iou_intersection_m2\": " << iou_intersection_m2 << ",\n  \"iou_union_m2\": " << iou_union_m2
+    << ",\n  \"frontiers_detected_total\": " << frontiers_detected_total
+    << ",\n  \"frontiers_after_filter_total\": " << frontiers_after_filter_total
+    << ",\n  \"frontiers_after_server_total\": " << frontiers_after_server_total
+    << ",\n  \"decision_cycles\": " << decision_cycles << ",\n  \"decision_cycle_ms_median\": " << decision_cycle_ms_median;
+  auto perAgent = [&](const char* key, auto get) {
+    o << ",\n  \"" << key << "\": {";
+    bool first = true;
+    for (const auto& a : agents) {
+      o << (first ? "" : ", ") << "\"" << jsonEscape(a.name) << "\": " << get(a);
+      first = false;
+    }
+    o << "}";
+  };
+  perAgent("relocalizations", [](const AgentSummary& a) { return a.relocalizations; });
+  perAgent("lost_events", [](const AgentSummary& a) { return a.lost_events; });
+  o << std::setprecision(8);
+  perAgent("dopt_final", [](const AgentSummary& a) { return a.dopt_final; });
+  o << std::setprecision(4);
+  perAgent("ate_rmse_m", [](const AgentSummary& a) { return a.ate_rmse_m; });
+  perAgent("loop_closures", [](const AgentSummary& a) { return a.loop_closures; });
+  perAgent("distance_m", [](const AgentSummary& a) { return a.distance_m; });
+  perAgent("goals_issued", [](const AgentSummary& a) { return a.goals_issued; });
+  perAgent("goals_reached", [](const AgentSummary& a) { return a.goals_reached; });
+  perAgent("goals_failed", [](const AgentSummary& a) { return a.goals_failed; });
+  o << ",\n  \"map_quality\": {\"mse\": " << mse << ", \"ssim\": " << ssim << ", \"ncc\": " << ncc << ", \"cs\": " << cs
+    << "},\n  \"peak_rss_mb\": " << peak_rss_mb << "\n}\n";
+  return o.str();
+}
+
+Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugins, std::ostream& progress) {
+  auto world = sim::openWorld(opt.world);
+  for (auto& r : world->spec.robots) {
+    r.camera.depth_noise = 0.0012;
+    if (r.type == AgentType::Uav) r.camera.max_range = 8.0;  // from 5 m the floor is beyond 5 m
+  }
+  sim::Simulator simulator(*world, {0.01, opt.seed});
+  const std::size_t n = simulator.agents();
+  std::size_t first_ground = n;
+  for (std::size_t i = 0; i < n; ++i)
+    if (simulator.robot(i).type == AgentType::Ground) {
+      first_ground = i;
+      break;
+    }
+  if (first_ground == n) throw ConfigError(opt.world, "the world has no ground robot to explore with");
+  const Pose2D r0 = simulator.robot(first_ground).pose;  // the common frame: its start
+
+  std::vector<AgentSpec> team;
+  std::vector<std::unique_ptr<AgentSlam>> slam;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& r = simulator.robot(i);
+    AgentSlamParams p;
+    p.orb.features = st.orb_features;
+    p.tracker.reanchor_after_frames = static_cast<int>(std::lround(5.0 * st.slam_rate));  // 5 s of LOST
+    if (r.type == AgentType::Uav) {
+      // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude
+      p.mapper.z_min = 1.0 - r.altitude;  // the paper: the UAV ignores features below 1 m
+      p.mapper.z_max = 100.0 - r.altitude;
+      p.mapper.max_range = 8.0;
+      p.mapper.resolution = 0.10;
+    }
+    slam.push_back(std::make_unique<AgentSlam>(sim::pinholeCamera(r.camera), sim::baseToCamera(r), p));
+    team.push_back({r.name, r.type == AgentType::Uav, relative(r0, r.pose)});
+  }
+  Executor executor(team, plugins, st.executor);
+
+  std::vector<RangeScan> scans(n);
+  std::vector<std::vector<double>> ate_err(n);
+  std::vector<long> frames(n, 0);
+  std::vector<std::vector<Point2D>> est_track(n);
+  const int slam_every = std::max(1, static_cast<int>(std::lround(10.0 / st.slam_rate)));
+  simulator.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
+    if (frames[i]++ % slam_every != 0) return;
+    const auto& r = simulator.robot(i);
+    const Pose2D odom = simulator.odometry(i);
+    slam[i]->process(f.intensity, f.depth, f.stamp, &odom);
+    const auto s = simulator.truth(i);  // metrics only
+    const Pose2D truth = relative(r.pose, {s.x, s.y, s.yaw});
+    const Pose2D e = slam[i]->basePose();
+    ate_err[i].push_back(std::hypot(e.x - truth.x, e.y - truth.y));
+  });
+  simulator.onScan([&](std::size_t i, const sim::LaserScanData& d) {
+    RangeScan& s = scans[i];
+    s.angle_min = d.angle_min;
+    s.angle_increment = d.angle_increment;
+    s.range_max = d.range_max;
+    s.ranges = d.ranges;
+  });
+  // UAV lawnmower patterns
+  std::vector<std::vector<Point2D>> pattern(n);
+  std::vector<std::size_t> next_wp(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (simulator.robot(i).type == AgentType::Uav)
+      pattern[i] = sim::lawnmower(world->geometry->contentBounds(), st.lawnmower_spacing, 0.5);
+
+  auto inputs = [&]() {
+    std::vector<AgentInput> in(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      in[i].pose = slam[i]->basePose();
+      in[i].state = slam[i]->tracker().state();
+      in[i].dopt = slam[i]->dOptimality();
+      in[i].grid = &slam[i]->grid();
+      in[i].scan = scans[i];
+    }
+    return in;
+  };
+
+  if (!opt.out.empty()) makeDirectories(opt.out);
+  std::ofstream csv;
+  if (!opt.out.empty()) {
+    csv.open(opt.out + "/timeseries.csv");
+    if (!csv) throw Error("cannot write " + opt.out + "/timeseries.csv");
+    csv << "t,wall_s,coverage_pct,coverage_ground_pct,iou_area_m2,frontiers_detected_total,frontiers_after_filter_total";
+    for (const auto& a : team) {
+      if (a.is_uav) continue;
+      csv << "," << a.name << "_mode," << a.name << "_relocalizations," << a.name << "_lost_events," << a.name << "_dopt";
+    }
+    csv << "\n";
+  }
+  const long steps = std::lround(opt.duration / simulator.stepSize());
+  const long control_every = std::max(1L, std::lround(1.0 / (st.control_rate * simulator.stepSize())));
+  const long decide_every = std::max(1L, std::lround(st.executor.decision_period / simulator.stepSize()));
+  const long sample_every = std::max(1L, std::lround(st.sample_period / simulator.stepSize()));
+  const long progress_every = std::max(1L, steps / std::max(1, opt.progress_steps));
+  progress << "experiment: world " << world->spec.name << ", method " << opt.method << ", seed " << opt.seed << ", "
+           << opt.duration << " s, " << n << " agents" << std::endl;
+  const auto t0 = Clock::now();
+  double last_cov = 0, last_cov_ground = 0;
+  for (long k = 0; k <= steps; ++k) {
+    const double t = simulator.time();
+    if (k % decide_every == 0) {
+      for (auto& s : slam) s->updateGrid();
+      executor.maybeDecide(t, inputs());
+    }
+    if (k % control_every == 0) {
+      const auto in = inputs();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (team[i].is_uav) continue;
+        const VelocityCommand c = executor.control(i, t, in[i]);
+        simulator.setCommand(i, c.v, c.w);
+        est_track[i].push_back(executor.commonPose(i, in[i].pose).position());
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (!pattern[i].empty() && simulator.waypointReached(i)) {
+        const Point2D& p = pattern[i][next_wp[i] % pattern[i].size()];
+        simulator.setWaypoint(i, p.x, p.y, st.uav_speed);
+        ++next_wp[i];
+      }
+    if (k % sample_every == 0 || k == steps) {
+      last_cov = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2);
+      last_cov_ground = coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2);
+      if (csv) {
+        csv << std::fixed << std::setprecision(2) << t << "," << std::chrono::duration<double>(Clock::now() - t0).count()
+            << "," << last_cov << "," << last_cov_ground << "," << executor.iou().overlap_m2 << ","
+            << executor.frontiersDetected() << "," << executor.frontiersAfterFilters();
+        for (std::size_t i = 0; i < n; ++i) {
+          if (team[i].is_uav) continue;
+          const auto& r = executor.record(i);
+          csv << "," << toString(r.mode) << "," << r.relocalizations << "," << slam[i]->tracker().lostEvents() << ","
+              << std::setprecision(8) << slam[i]->dOptimality() << std::setprecision(2);
+        }
+        csv << "\n";
+      }
+    }
+    if (k > 0 && (k % progress_every == 0 || k == steps)) {
+      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      progress << "  t = " << std::fixed << std::setprecision(0) << t << " / " << opt.duration << " s, coverage "
+               << std::setprecision(1) << last_cov << " % (ground robots " << last_cov_ground << " %), wall "
+               << wall << " s" << std::endl;
+      for (std::size_t i = 0; i < n; ++i) {
+        const GridMap& g = slam[i]->grid();
+        progress << "    " << team[i].name << ": map " << std::setprecision(1)
+                 << (g.empty() ? 0.0 : (g.size() - g.countUnknown()) * g.cellArea()) << " m2";
+        if (!team[i].is_uav) {
+          const auto& r = executor.record(i);
+          progress << ", " << toString(r.mode) << ", " << r.goals_issued.size() << " goals (" << r.goals_reached
+                   << " reached, " << r.goals_failed << " failed), " << r.relocalizations << " re-localizations"
+                   << (r.last_event.empty() ? "" : ", last: " + r.last_event);
+        }
+        progress << std::endl;
+      }
+    }
+    if (k == steps) break;
+    simulator.step();
+  }
+  for (auto& s : slam) s->updateGrid();
+  executor.maybeDecide(simulator.time() + st.executor.decision_period, inputs());  // final maps
+  Summary sm;
+  sm.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  sm.world = world->spec.name;
+  sm.method = opt.method;
+  sm.seed = opt.seed;
+  sm.duration_s = opt.duration;
+  sm.rtf = opt.duration / std::max(1e-9, sm.wall_s);
+  sm.free_area_m2 = world->free_area_m2;
+  sm.coverage_pct = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2);
+  sm.coverage_ground_pct = coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2);
+  sm.iou_area_m2 = executor.iou().overlap_m2;
+  sm.iou_intersection_m2 = executor.iou().intersection_m2;
+  sm.iou_union_m2 = executor.iou().union_m2;
+  sm.frontiers_detected_total = executor.frontiersDetected();
+  sm.frontiers_after_filter_total = executor.frontiersAfterFilters();
+  sm.frontiers_after_server_total = executor.frontiersAfterServer();
+  sm.decision_cycles = executor.cycles();
+  sm.decision_cycle_ms_median = medianTiming(executor.timings()).total;
+  if (!executor.teamMap().empty()) {
+    const MapQuality q = compareMaps(executor.teamMap(), world->ground_truth, r0);
+    sm.mse = q.mse, sm.ssim = q.ssim, sm.ncc = q.ncc, sm.cs = q.cs;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    AgentSummary a;
+    a.name = team[i].name;
+    a.is_uav = team[i].is_uav;
+    double s2 = 0;
+    for (double e : ate_err[i]) s2 += e * e;
+    a.ate_rmse_m = ate_err[i].empty() ? 0.0 : std::sqrt(s2 / ate_err[i].size());
+    a.dopt_final = slam[i]->dOptimality();
+    a.lost_events = slam[i]->tracker().lostEvents();
+    a.loop_closures = slam[i]->tracker().loopClosures();
+    a.keyframes = static_cast<int>(slam[i]->tracker().keyframes().size());
+    a.distance_m = simulator.odometryDistance(i);
+    const auto& r = executor.record(i);
+    a.relocalizations = r.relocalizations;
+    a.goals_issued = static_cast<int>(r.goals_issued.size());
+    a.goals_reached = r.goals_reached;
+    a.goals_failed = r.goals_failed;
+    sm.agents.push_back(a);
+  }
+  sm.peak_rss_mb = peakRssMb();
+
+  if (!opt.out.empty()) {
+    if (opt.images && !executor.teamMap().empty()) {
+      const GridMap& m = executor.teamMap();
+      const int scale = 3;
+      cv::Mat img = renderMap(m, scale);
+      if (img.channels() == 1) cv::cvtColor(img, img, cv::COLOR_GRAY2BGR);
+      const cv::Scalar colors[] = {{200, 60, 0}, {0, 140, 255}, {40, 170, 40}, {180, 0, 180}, {0, 0, 200}};
+      auto pix = [&](const Point2D& p) {
+        const Cell c = m.worldToCellUnchecked(p);
+        return cv::Point(c.x * scale + scale / 2, (m.height() - 1 - c.y) * scale + scale / 2);
+      };
+      int ci = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (team[i].is_uav) continue;
+        const cv::Scalar col = colors[ci++ % 5];
+        for (std::size_t k = 1; k < est_track[i].size(); ++k)
+          cv::line(img, pix(est_track[i][k - 1]), pix(est_track[i][k]), col, 1, cv::LINE_AA);
+        for (const Point2D& g : executor.record(i).goals_issued) drawMarker(img, m, g, col, scale);
+        if (!est_track[i].empty()) cv::circle(img, pix(est_track[i].front()), 2 * scale, col, -1);
+      }
+      cv::putText(img, world->spec.name + " / " + opt.method + " / seed " + std::to_string(opt.seed), {8, 20},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+      if (!cv::imwrite(opt.out + "/map.png", img)) throw Error("cannot write " + opt.out + "/map.png");
+    }
+    const std::string path = opt.out + "/summary.json";
+    std::ofstream js(path);
+    js << sm.toJson();
+    if (!js) throw Error("cannot write " + path);
+  }
+  return sm;
+}
+
+}  // namespace experiment
+}  // namespace acslam

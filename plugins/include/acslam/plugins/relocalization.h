@@ -1,0 +1,43 @@
+// Re-localization policies:
+// - SavedGoalEntropyPolicy, the paper's algorithm 3: when SLAM is LOST or the robot's edge
+//   D-optimality exceeds d_max, go to the saved goal s (a goal the robot reached) with the
+//   largest 1 - H-bar along the straight ray robot -> s (as the authors' code ranks them).
+//   D-opt is compared as dopt / reference, the reference being the first non-zero value the
+//   robot reported (dopt_reference: initial), or as is (absolute); see the README on the scale.
+//   Saved goals nearer than min_distance are skipped; after a trigger the policy waits
+//   cooldown s before it triggers again (the authors trigger once per reached goal).
+// - NoRelocalization: never interrupts exploration (DCM).
+#pragma once
+
+#include <map>
+
+#include "acslam/relocalization_policy.h"
+
+namespace acslam {
+
+class SavedGoalEntropyPolicy : public RelocalizationPolicy {
+ public:
+  RelocalizationDecision decide(const ExplorationContext& context) override;
+  // The D-opt value compared with d_max for this robot (after normalisation).
+  double scaledDopt(const ExplorationContext& context);
+
+ protected:
+  void onInitialize() override;
+
+ private:
+  std::string map_ = "merged";
+  double d_max_ = 1.5, min_distance_ = 0.5, cooldown_ = 30.0;
+  int min_saved_ = 1;
+  bool on_lost_ = true, relative_ = true;
+  std::map<std::string, double> reference_, last_trigger_;
+};
+
+class NoRelocalization : public RelocalizationPolicy {
+ public:
+  RelocalizationDecision decide(const ExplorationContext&) override {
+    requireInitialized("NoRelocalization::decide");
+    return {};
+  }
+};
+
+}  // namespace acslam
