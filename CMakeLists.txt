@@ -131,6 +131,11 @@ add_executable(frontier_node ros/nodes/frontier_node.cpp)
 target_compile_options(frontier_node PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(frontier_node acslam_ros acslam_core ${catkin_LIBRARIES})
 
+add_executable(experiment ros/nodes/experiment_node.cpp)
+target_compile_options(experiment PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(experiment acslam_ros ${catkin_LIBRARIES})
+add_dependencies(experiment ${ACSLAM_PLUGIN_LIBS})
+
 add_executable(sim_ode ros/nodes/sim_ode_node.cpp)
 target_compile_options(sim_ode PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(sim_ode acslam_ros acslam_sim ${catkin_LIBRARIES})
@@ -138,7 +143,7 @@ target_link_libraries(sim_ode acslam_ros acslam_sim ${catkin_LIBRARIES})
 install(TARGETS acslam_core acslam_ros acslam_sim acslam_experiment acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS acslam_cli acslam_sim_cli acslam_experiment_cli frontier_node sim_ode RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS acslam_cli acslam_sim_cli acslam_experiment_cli experiment frontier_node sim_ode RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY core/include/ plugins/include/ ros/include/ sim_ode/include/ experiment/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY plugin_descriptions launch config maps worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -151,7 +156,7 @@ if(CATKIN_ENABLE_TESTING)
       ACSLAM_SHARED_DIR="${ACSLAM_REAL_SOURCE_DIR}/../shared")
   # Algorithm tests: plain gtest, no ROS master, no pluginlib.
   foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty test_pose_graph
-            test_exploration_plugins)
+            test_exploration_plugins test_executor)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
@@ -168,10 +173,11 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t test_plugin_conformance test_cli test_ros_conversions)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS}
-                               ACSLAM_CLI="$<TARGET_FILE:acslam_cli>" ACSLAM_SIM_CLI="$<TARGET_FILE:acslam_sim_cli>")
+                               ACSLAM_CLI="$<TARGET_FILE:acslam_cli>" ACSLAM_SIM_CLI="$<TARGET_FILE:acslam_sim_cli>"
+                               ACSLAM_EXPERIMENT_CLI="$<TARGET_FILE:acslam_experiment_cli>")
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
     target_link_libraries(${t} acslam_ros acslam_core ${catkin_LIBRARIES} gtest_main)
-    add_dependencies(${t} acslam_cli acslam_sim_cli ${ACSLAM_PLUGIN_LIBS})
+    add_dependencies(${t} acslam_cli acslam_sim_cli acslam_experiment_cli ${ACSLAM_PLUGIN_LIBS})
   endforeach()
 
   add_rostest_gtest(test_frontier_node_ros test/rostest/frontier_node.test test/rostest/test_frontier_node.cpp)

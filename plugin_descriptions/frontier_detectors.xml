@@ -19,6 +19,8 @@
            description="edges within this many cells of an obstacle are dropped"/>
     <param name="min_radius" type="double" default="0" min="0" max="1000"
            description="keep a frontier only if its enclosing circle is larger (cells); explORB-SLAM uses 5"/>
+    <param name="split_length" type="double" default="0" min="0" max="1000"
+           description="split frontiers into pieces about this long (m) so a long border offers several goals; 0 = one frontier per contour"/>
   </class>
   <class name="acslam::WavefrontFrontierDetector" type="acslam::WavefrontFrontierDetector"
          base_class_type="acslam::FrontierDetector">

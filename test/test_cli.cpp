@@ -134,3 +134,40 @@ TEST(SimCli, WorldInfoAndBadInput) {
   for (const char* f : {"top_view.png", "robot_0_depth.png", "robot_0_intensity.png", "uav_0_depth.png", "trajectories.csv"})
     EXPECT_TRUE(fileExists(dir + "/demo/" + f)) << f;
 }
+
+TEST(ExperimentCli, ShortRunWritesTheSummaryAndBadInputIsRejected) {
+  const std::string exp = ACSLAM_EXPERIMENT_CLI;
+  const std::string dir = makeTempDir();
+  const std::string world = sourceDir() + "/worlds/two_rooms.yaml";
+  auto r = runCommand(exp + " --world " + world + " --duration 20 --seed 3 --out " + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "t = 20 / 20 s, coverage")) << r.out;
+  for (const char* f : {"summary.json", "timeseries.csv", "map.png"}) EXPECT_TRUE(fileExists(dir + "/run/" + f)) << f;
+  std::ifstream js(dir + "/run/summary.json");
+  const std::string summary((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"world\": \"two_rooms\"", "\"method\": \"ours\"", "\"seed\": 3", "\"duration_s\": 20.0000",
+                          "\"wall_s\"", "\"rtf\"", "\"coverage_pct\"", "\"coverage_ground_pct\"", "\"iou_area_m2\"",
+                          "\"frontiers_detected_total\"", "\"frontiers_after_filter_total\"", "\"relocalizations\": {",
+                          "\"lost_events\": {", "\"dopt_final\": {", "\"ate_rmse_m\": {", "\"map_quality\": {\"mse\""})
+    EXPECT_TRUE(has(summary, key)) << key << "\n" << summary;
+  // bad input: one line naming what is wrong, exit 2, and the finished run's files are kept
+  writeFile(dir + "/bad_key.yaml", "frontier_detectors: [o]\ngoal_allocators: [g]\npath_planners: [p]\n"
+                                   "o: {plugin: acslam::OpenCvFrontierDetector}\ng: {plugin: acslam::GreedyAllocator}\n"
+                                   "p: {plugin: acslam::OmplPlanner}\nexecutor: {goal_timeot: 5}\n");
+  writeFile(dir + "/bad_range.yaml", "frontier_detectors: [o]\ngoal_allocators: [g]\npath_planners: [p]\n"
+                                     "o: {plugin: acslam::OpenCvFrontierDetector}\ng: {plugin: acslam::GreedyAllocator}\n"
+                                     "p: {plugin: acslam::OmplPlanner}\nexecutor: {max_speed: 3}\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--world " + world + " --method nosuch --out " + dir + "/run", "presets: ours"},
+      {"--world " + world + " --method " + dir + "/bad_key.yaml --out " + dir + "/run", "executor.goal_timeot"},
+      {"--world " + world + " --method " + dir + "/bad_range.yaml --out " + dir + "/run", "executor.max_speed = '3'"},
+      {"--world " + dir + "/none.yaml --out " + dir + "/run", "none.yaml"},
+      {"--world " + world + " --duration 0", "--duration"},
+      {"--world " + world + " --seed -2", "--seed"}};
+  for (const auto& [args, needle] : cases) {
+    r = runCommand(exp + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
+    EXPECT_TRUE(has(r.out, needle)) << needle << "\n" << r.out;
+  }
+  EXPECT_TRUE(fileExists(dir + "/run/summary.json"));
+}

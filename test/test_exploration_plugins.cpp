@@ -20,21 +20,10 @@ using namespace acslam_test;
 
 namespace {
 
-const PluginCatalog& catalog() {
-  static const PluginCatalog cat = packageCatalog();
-  return cat;
-}
-
 template <class T>
 std::unique_ptr<T> make(const std::string& base, const std::string& type,
                         const std::vector<std::pair<std::string, ParamValue>>& overrides = {}) {
-  const auto* d = catalog().find(base, type);
-  if (!d) throw std::runtime_error("not declared: " + type);
-  ParamSet ps = d->defaults();
-  for (const auto& [k, v] : overrides) ps.set(k, v);
-  auto p = std::make_unique<T>();
-  p->initialize("test", ps);
-  return p;
+  return makePlugin<T>(base, type, overrides);
 }
 
 Frontier pointFrontier(double x, double y, const std::string& source = "own") {
@@ -149,7 +138,7 @@ TEST(IouFrontierFilter, AddsFrontiersDetectedOnTheIouMap) {
   const auto out = f->filter(c, {pointFrontier(-10, -10)});
   ASSERT_GE(out.size(), 2u);
   EXPECT_EQ(out[0].source, "own");
-  EXPECT_EQ(out[1].source, "test");
+  EXPECT_EQ(out[1].source, "IouFrontierFilter");  // the filter's id
   EXPECT_NEAR(out[1].point.x, 1.95, 0.15);  // the free/unknown border at x = 2.0 m
 }
 
@@ -448,7 +437,8 @@ TEST(OmplPlanner, SingleCellSpeckleIsNotAnObstacle) {
 }
 
 TEST(OmplPlanner, UnknownPlannerNameIsRejectedAtInitialize) {
-  const auto* d = catalog().find("acslam::PathPlanner", "acslam::OmplPlanner");
+  const PluginCatalog cat = packageCatalog();
+  const auto* d = cat.find("acslam::PathPlanner", "acslam::OmplPlanner");
   ASSERT_NE(d, nullptr);
   // the declaration lists the accepted names; the config loader rejects others before loading
   bool found = false;

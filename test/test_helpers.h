@@ -1,6 +1,9 @@
 // Small helpers shared by acslam's tests.
 #pragma once
 
+#include <memory>
+#include <stdexcept>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -48,6 +51,21 @@ inline acslam::PluginCatalog packageCatalog() {
                         "relocalization_policies", "path_planners"})
     files.push_back(sourceDir() + "/plugin_descriptions/" + f + ".xml");
   return acslam::PluginCatalog::fromXmlFiles(files);
+}
+
+// A plugin created directly (no pluginlib), initialized with its declared defaults plus
+// `overrides`; its id is the type without the "acslam::" prefix.
+template <class T>
+std::unique_ptr<T> makePlugin(const std::string& base, const std::string& type,
+                              const std::vector<std::pair<std::string, acslam::ParamValue>>& overrides = {}) {
+  static const acslam::PluginCatalog cat = packageCatalog();
+  const auto* d = cat.find(base, type);
+  if (!d) throw std::runtime_error("not declared: " + type);
+  acslam::ParamSet ps = d->defaults();
+  for (const auto& [k, v] : overrides) ps.set(k, v);
+  auto p = std::make_unique<T>();
+  p->initialize(type.rfind("acslam::", 0) == 0 ? type.substr(8) : type, ps);
+  return p;
 }
 
 // Grid from rows of characters, first string = top row: '.' free, '#' occupied, '?' unknown.

@@ -13,6 +13,7 @@ path_planners: [ompl]
 opencv:
   plugin: acslam::OpenCvFrontierDetector
   map: merged
+  split_length: 1.5                    # several goals along a long border (the paper adds RRT points)
 iou:
   plugin: acslam::IouFrontierFilter
   dist_thresh: 1.0                     # DIST_THRESH

@@ -1,5 +1,7 @@
 #include "acslam/frontier_utils.h"
 
+#include <map>
+
 #include <limits>
 
 #include "acslam/errors.h"
@@ -52,6 +54,38 @@ OccupancyThresholds thresholdsFrom(const ParamSet& params, const std::string& id
     throw PluginError(id + ": free_threshold " + std::to_string(t.free_below) + " > occupied_threshold " +
                       std::to_string(t.occupied_from));
   return t;
+}
+
+std::vector<std::vector<Cell>> splitFrontierCells(const std::vector<Cell>& cells, int max_steps) {
+  if (max_steps <= 0 || cells.empty()) return {cells};
+  std::map<std::pair<int, int>, std::size_t> index;
+  for (std::size_t i = 0; i < cells.size(); ++i) index[{cells[i].x, cells[i].y}] = i;
+  std::vector<int> depth(cells.size(), -1);
+  std::vector<bool> taken(cells.size(), false);
+  std::vector<std::vector<Cell>> pieces;
+  for (std::size_t seed = 0; seed < cells.size(); ++seed) {
+    if (taken[seed]) continue;
+    std::vector<Cell> piece;
+    std::vector<std::size_t> queue = {seed}, visited = {seed};
+    depth[seed] = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const std::size_t c = queue[q];
+      taken[c] = true;
+      piece.push_back(cells[c]);
+      if (depth[c] >= max_steps) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = index.find({cells[c].x + dx, cells[c].y + dy});
+          if (it == index.end() || taken[it->second] || depth[it->second] >= 0) continue;
+          depth[it->second] = depth[c] + 1;
+          queue.push_back(it->second);
+          visited.push_back(it->second);
+        }
+    }
+    for (std::size_t v : visited) depth[v] = -1;
+    pieces.push_back(std::move(piece));
+  }
+  return pieces;
 }
 
 }  // namespace acslam

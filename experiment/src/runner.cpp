@@ -315,7 +315,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     const double t = simulator.time();
     if (k % decide_every == 0) {
       for (auto& s : slam) s->updateGrid();
-      executor.maybeDecide(t, inputs());
+      if (executor.maybeDecide(t, inputs()) && opt.on_cycle) opt.on_cycle(t, executor);
     }
     if (k % control_every == 0) {
       const auto in = inputs();

@@ -17,6 +17,7 @@ void OpenCvFrontierDetector::onInitialize() {
     throw PluginError(id() + ": canny_low " + std::to_string(canny_low_) + " > canny_high " + std::to_string(canny_high_));
   obstacle_margin_ = static_cast<int>(p.getInt("obstacle_margin"));
   min_radius_ = p.getDouble("min_radius");
+  split_length_ = p.getDouble("split_length");
 }
 
 Frontiers OpenCvFrontierDetector::detect(const ExplorationContext& context) {
@@ -84,7 +85,12 @@ Frontiers OpenCvFrontierDetector::detectOnMap(const GridMap& map) const {
       cv::minEnclosingCircle(contours[i], c, r);
       if (r <= min_radius_) continue;
     }
-    out.push_back(makeFrontier(map, std::move(groups[i]), id()));
+    if (split_length_ > 0) {
+      const int steps = static_cast<int>(std::lround(0.5 * split_length_ / map.resolution()));
+      for (auto& piece : splitFrontierCells(groups[i], steps)) out.push_back(makeFrontier(map, std::move(piece), id()));
+    } else {
+      out.push_back(makeFrontier(map, std::move(groups[i]), id()));
+    }
   }
   return out;
 }

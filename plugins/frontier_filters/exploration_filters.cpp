@@ -23,6 +23,7 @@ void IouFrontierFilter::onInitialize() {
   d.set("canny_high", p.getDouble("canny_high"));
   d.set("obstacle_margin", p.getInt("obstacle_margin"));
   d.set("min_radius", 0.0);
+  d.set("split_length", 0.0);
   iou_detector_.initialize(id() + "/iou_detector", d);
 }
 

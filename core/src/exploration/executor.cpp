@@ -115,6 +115,9 @@ void Executor::finishGoal(std::size_t i, double t, GoalOutcome outcome, const st
   if (outcome == GoalOutcome::Reached) {
     r.saved_goals.push_back(r.goal);  // algorithm 3 also appends the re-localization goal
     ++r.goals_reached;
+    // not offered to this robot again until the entry expires: a frontier that persists where
+    // the robot stood cannot be cleared from there
+    if (r.mode == RobotMode::Exploring) r.blacklist.emplace_back(r.goal, t);
   } else if (outcome == GoalOutcome::Failed && r.mode == RobotMode::Exploring) {
     r.blacklist.emplace_back(r.goal, t);
     ++r.goals_failed;
@@ -292,11 +295,21 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
         if (plan.ok()) startGoal(i, t, *goal, plan.path, RobotMode::Exploring);
         else startTurn(i, pose);
       } else {
-        startTurn(i, pose);
-        std::size_t reachable = 0;
-        for (const auto& c : candidates[i]) reachable += c.reachable;
-        records_[i].last_event = "no goal (" + std::to_string(candidates[i].size()) + " candidates, " +
-                                 std::to_string(reachable) + " reachable): turning in place";
+        // Liveness (acslam's addition): when the allocator refuses every candidate (e.g. all
+        // within DIST_THRESH of issued goals), the robot takes its best reachable one rather
+        // than stopping; with no reachable candidate it turns in place and asks again.
+        const GoalCandidate* best = nullptr;
+        for (const auto& c : candidates[i])
+          if (c.reachable && (!best || c.utility > best->utility || !std::isfinite(best->utility))) best = &c;
+        if (best) {
+          startGoal(i, t, best->frontier.point, best->path, RobotMode::Exploring);
+          records_[i].last_event = "goal (fallback: the allocator refused every candidate)";
+          ++records_[i].fallback_goals;
+        } else {
+          startTurn(i, pose);
+          records_[i].last_event = "no goal (" + std::to_string(candidates[i].size()) +
+                                   " candidates, none reachable): turning in place";
+        }
       }
     }
   }

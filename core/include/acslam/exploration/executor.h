@@ -82,7 +82,7 @@ struct RobotRecord {
   std::vector<Point2D> saved_goals;
   std::vector<std::pair<Point2D, double>> blacklist;  // point, time
   std::vector<Point2D> goals_issued;
-  int relocalizations = 0, goals_reached = 0, goals_failed = 0, no_goal_turns = 0;
+  int relocalizations = 0, goals_reached = 0, goals_failed = 0, no_goal_turns = 0, fallback_goals = 0;
   std::string last_event;
 };
 

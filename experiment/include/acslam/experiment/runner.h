@@ -6,6 +6,7 @@
 // summary.json. Plain C++: the plugins are created by the caller (pluginlib or directly).
 #pragma once
 
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -43,6 +44,8 @@ struct Options {
   std::string out;          // output folder (created)
   bool images = true;
   int progress_steps = 10;  // progress lines over the run
+  // Called after every decision cycle (sim time, executor), e.g. to publish maps.
+  std::function<void(double, const Executor&)> on_cycle;
 };
 
 struct AgentSummary {

@@ -23,6 +23,7 @@ class OpenCvFrontierDetector : public FrontierDetector {
   double canny_low_ = 50, canny_high_ = 150;
   int obstacle_margin_ = 2;
   double min_radius_ = 0;
+  double split_length_ = 0;
 };
 
 }  // namespace acslam

@@ -1,0 +1,84 @@
+// experiment node: runs one experiment (the same code as acslam_experiment) from private
+// parameters, the node experiment.launch starts. Parameters: ~world, ~method (preset name or
+// YAML file), ~seed, ~duration (s of sim time), ~out, ~visualize. With visualize it publishes,
+// after every decision cycle, the merged map (~merged_map, nav_msgs/OccupancyGrid, frame
+// "map" = robot_0's start), the ground robots' map (~ground_map) and the robots' goals
+// (~goals, geometry_msgs/PoseArray). The run is lockstep and faster than real time; ROS time
+// is not used. Exit code 0 on success, 2 for bad input, 1 otherwise; roslaunch ends with it
+// (required="true").
+#include <iostream>
+
+#include <geometry_msgs/PoseArray.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <opencv2/core.hpp>
+#include <ros/ros.h>
+
+#include "acslam/errors.h"
+#include "acslam/ros/conversions.h"
+#include "acslam/ros/experiment_launcher.h"
+#include "acslam/sim/world.h"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "experiment");
+  cv::setNumThreads(0);
+  ros::NodeHandle pnh("~");
+  acslam::ExperimentRequest rq;
+  int seed = 1;
+  bool visualize = false;
+  pnh.param<std::string>("world", rq.world, "");
+  pnh.param<std::string>("method", rq.method, "ours");
+  pnh.param("seed", seed, 1);
+  pnh.param("duration", rq.duration, 900.0);
+  pnh.param<std::string>("out", rq.out, "results/run");
+  pnh.param("visualize", visualize, false);
+  auto fail = [](const std::string& key, const std::string& msg) {
+    std::cerr << "experiment: error: ~" << key << ": " << msg << std::endl;
+    return 2;
+  };
+  if (rq.world.empty()) return fail("world", "is required (a world YAML)");
+  if (seed < 0) return fail("seed", "'" + std::to_string(seed) + "' must be >= 0");
+  if (!(rq.duration > 0)) return fail("duration", "'" + std::to_string(rq.duration) + "' must be > 0");
+  rq.seed = static_cast<uint64_t>(seed);
+  ros::Publisher merged, ground, goals;
+  if (visualize) {
+    merged = pnh.advertise<nav_msgs::OccupancyGrid>("merged_map", 1, true);
+    ground = pnh.advertise<nav_msgs::OccupancyGrid>("ground_map", 1, true);
+    goals = pnh.advertise<geometry_msgs::PoseArray>("goals", 1, true);
+    rq.on_cycle = [&](double, const acslam::Executor& e) {
+      const ros::Time now = ros::Time::now();
+      if (!e.teamMap().empty()) merged.publish(acslam::toOccupancyGrid(e.teamMap(), "map", now));
+      if (!e.groundMap().empty()) ground.publish(acslam::toOccupancyGrid(e.groundMap(), "map", now));
+      geometry_msgs::PoseArray pa;
+      pa.header.frame_id = "map";
+      pa.header.stamp = now;
+      for (std::size_t i = 0; i < e.team().size(); ++i) {
+        const auto& r = e.record(i);
+        if (!r.has_goal) continue;
+        geometry_msgs::Pose p;
+        p.position.x = r.goal.x;
+        p.position.y = r.goal.y;
+        p.orientation.w = 1.0;
+        pa.poses.push_back(p);
+      }
+      goals.publish(pa);
+    };
+  }
+  try {
+    const auto s = acslam::runExperiment(rq, std::cerr);
+    std::cout << "coverage " << s.coverage_pct << " % (ground robots " << s.coverage_ground_pct << " %), rtf " << s.rtf
+              << ", summary: " << rq.out << "/summary.json" << std::endl;
+    return 0;
+  } catch (const acslam::ConfigError& e) {
+    std::cerr << "experiment: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const acslam::WorldError& e) {
+    std::cerr << "experiment: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const acslam::MapError& e) {
+    std::cerr << "experiment: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "experiment: error: " << e.what() << std::endl;
+    return 1;
+  }
+}

@@ -1,0 +1,201 @@
+// The executor on a kinematic stand-in for the simulator: robots move exactly as commanded and
+// map what a 360-degree 3 m sensor sees of a ground-truth grid (revealFrom), so these tests
+// check the decision loop itself, without SLAM. Covered: exploration of two rooms to >= 95 %
+// with 1, 2 and 4 robots (it never stops with "no frontiers" while unknown space remains), and a
+// robot whose wheels do not turn (no progress -> blacklist -> next goal).
+#include <cmath>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "acslam/errors.h"
+#include "acslam/exploration/executor.h"
+#include "acslam/map_tools.h"
+#include "acslam/plugins/allocators.h"
+#include "acslam/plugins/exploration_filters.h"
+#include "acslam/plugins/ompl_planner.h"
+#include "acslam/plugins/opencv_frontier_detector.h"
+#include "acslam/plugins/relocalization.h"
+#include "acslam/plugins/utilities.h"
+#include "test_helpers.h"
+
+using namespace acslam;
+using namespace acslam_test;
+
+namespace {
+
+template <class T>
+std::unique_ptr<T> make(const std::string& base, const std::string& type,
+                        const std::vector<std::pair<std::string, ParamValue>>& overrides = {}) {
+  return makePlugin<T>(base, type, overrides);
+}
+
+// Two 4.8 x 4.8 m rooms side by side at 0.1 m, joined by a 1 m door, walls all round.
+GridMap twoRooms() {
+  GridMap m(100, 50, 0.1, {0, 0, 0}, 0);
+  for (int x = 0; x < 100; ++x) m.set(x, 0, 100), m.set(x, 49, 100);
+  for (int y = 0; y < 50; ++y) m.set(0, y, 100), m.set(99, y, 100);
+  for (int y = 0; y < 50; ++y)
+    if (y < 20 || y >= 30) m.set(50, y, 100);
+  return m;
+}
+
+// The ours preset, built directly.
+struct Ours {
+  std::unique_ptr<OpenCvFrontierDetector> opencv =
+      make<OpenCvFrontierDetector>("acslam::FrontierDetector", "acslam::OpenCvFrontierDetector",
+                                   {{"map", std::string("merged")}, {"split_length", 1.5}});
+  std::unique_ptr<IouFrontierFilter> iou = make<IouFrontierFilter>("acslam::FrontierFilter", "acslam::IouFrontierFilter");
+  std::unique_ptr<BlacklistFilter> blacklist = make<BlacklistFilter>("acslam::FrontierFilter", "acslam::BlacklistFilter");
+  std::unique_ptr<MergePointsFilter> merge = make<MergePointsFilter>("acslam::FrontierFilter", "acslam::MergePointsFilter");
+  std::unique_ptr<PathEntropyUtility> entropy = make<PathEntropyUtility>("acslam::UtilityFunction", "acslam::PathEntropyUtility");
+  std::unique_ptr<RewardMatrixAllocator> choose =
+      make<RewardMatrixAllocator>("acslam::GoalAllocator", "acslam::RewardMatrixAllocator");
+  std::unique_ptr<SavedGoalEntropyPolicy> reloc =
+      make<SavedGoalEntropyPolicy>("acslam::RelocalizationPolicy", "acslam::SavedGoalEntropyPolicy");
+  std::unique_ptr<OmplPlanner> ompl = make<OmplPlanner>("acslam::PathPlanner", "acslam::OmplPlanner");
+  ExecutorPlugins plugins() {
+    ExecutorPlugins p;
+    p.detectors = {opencv.get()};
+    p.filters = {iou.get()};
+    p.server_filters = {blacklist.get(), merge.get()};
+    p.utilities = {{entropy.get(), 1.0}};
+    p.allocator = choose.get();
+    p.relocalization = reloc.get();
+    p.planner = ompl.get();
+    return p;
+  }
+};
+
+struct FakeTeam {
+  GridMap truth;
+  std::vector<Pose2D> pose;
+  std::vector<GridMap> known;
+  std::vector<bool> wheels_blocked;
+  FakeTeam(GridMap t, std::vector<Pose2D> p) : truth(std::move(t)), pose(std::move(p)) {
+    known.assign(pose.size(), GridMap(truth.width(), truth.height(), truth.resolution(), truth.origin()));
+    wheels_blocked.assign(pose.size(), false);
+    for (std::size_t i = 0; i < pose.size(); ++i) sense(i);
+  }
+  void sense(std::size_t i) {
+    const GridMap seen = revealFrom(truth, pose[i].position(), 3.0);
+    for (std::size_t k = 0; k < seen.size(); ++k)
+      if (seen.data()[k] >= 0) known[i].data()[k] = seen.data()[k];
+  }
+  std::vector<AgentInput> inputs() const {
+    std::vector<AgentInput> in(pose.size());
+    for (std::size_t i = 0; i < pose.size(); ++i) {
+      in[i].pose = pose[i];
+      in[i].state = SlamState::Ok;
+      in[i].grid = &known[i];
+    }
+    return in;
+  }
+  double coverage() const {  // % of the true free cells some robot knows
+    long free = 0, seen = 0;
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      if (truth.data()[k] != 0) continue;
+      ++free;
+      for (const auto& m : known)
+        if (m.data()[k] == 0) {
+          ++seen;
+          break;
+        }
+    }
+    return 100.0 * seen / free;
+  }
+  // Runs the loop for `seconds`; returns the time coverage reached `target` (or -1).
+  double run(Executor& ex, double seconds, double target) {
+    const double dt = 0.05;
+    for (double t = 0; t < seconds; t += dt) {
+      ex.maybeDecide(t, inputs());
+      const auto in = inputs();
+      for (std::size_t i = 0; i < pose.size(); ++i) {
+        const VelocityCommand c = ex.control(i, t, in[i]);
+        if (wheels_blocked[i]) continue;
+        pose[i].yaw = std::remainder(pose[i].yaw + c.w * dt, 2 * M_PI);
+        pose[i].x += c.v * dt * std::cos(pose[i].yaw);
+        pose[i].y += c.v * dt * std::sin(pose[i].yaw);
+        if (std::fmod(t, 0.5) < dt) sense(i);
+      }
+      if (coverage() >= target) return t;
+    }
+    return -1;
+  }
+};
+
+std::vector<AgentSpec> team(std::size_t n) {
+  std::vector<AgentSpec> t;
+  for (std::size_t i = 0; i < n; ++i) t.push_back({"robot_" + std::to_string(i), false, {}});
+  return t;
+}
+
+}  // namespace
+
+class ExploresTwoRooms : public ::testing::TestWithParam<int> {};
+
+TEST_P(ExploresTwoRooms, ToNinetyFivePercentWithoutStopping) {
+  const int n = GetParam();
+  std::vector<Pose2D> start;
+  for (int i = 0; i < n; ++i) start.push_back({1.0 + 0.5 * i, 1.0, 0.0});
+  FakeTeam world(twoRooms(), start);
+  Ours ours;
+  Executor ex(team(static_cast<std::size_t>(n)), ours.plugins());
+  const double t = world.run(ex, 600.0, 95.0);
+  std::string states;
+  for (int i = 0; i < n; ++i) {
+    const auto& r = ex.record(static_cast<std::size_t>(i));
+    states += "; robot_" + std::to_string(i) + " " + toString(r.mode) + " (" + std::to_string(r.goals_issued.size()) +
+              " goals, " + std::to_string(r.goals_failed) + " failed, blacklist " + std::to_string(r.blacklist.size()) +
+              ", latest " + std::to_string(r.latest.size()) + "): " + r.last_event;
+  }
+  if (t < 0) {
+    cv::Mat img = renderMap(ex.groundMap(), 6);
+    for (int i = 0; i < n; ++i) {
+      const auto& r = ex.record(static_cast<std::size_t>(i));
+      for (const auto& g : r.goals_issued) drawMarker(img, ex.groundMap(), g, {0, 0, 255}, 6);
+      for (const auto& f : r.latest) drawMarker(img, ex.groundMap(), f.point, {0, 200, 0}, 6);
+      for (const auto& b : r.blacklist) drawMarker(img, ex.groundMap(), b.first, {255, 0, 0}, 6);
+      drawMarker(img, ex.groundMap(), world.pose[static_cast<std::size_t>(i)].position(), {0, 0, 0}, 6);
+    }
+    cv::imwrite("/tmp/executor_failure_" + std::to_string(n) + ".png", img);
+  }
+  EXPECT_GT(t, 0.0) << n << " robot(s) reached only " << world.coverage() << " % in 600 s" << states;
+  long goals = 0;
+  for (int i = 0; i < n; ++i) goals += static_cast<long>(ex.record(static_cast<std::size_t>(i)).goals_issued.size());
+  EXPECT_GE(goals, 2);
+  EXPECT_GT(ex.frontiersDetected(), 0);
+  EXPECT_LE(ex.frontiersAfterServer(), 5 * ex.cycles() * n);  // MAX_PTS per request
+}
+
+INSTANTIATE_TEST_SUITE_P(Team, ExploresTwoRooms, ::testing::Values(1, 2, 4));
+
+TEST(Executor, AStuckRobotBlacklistsItsGoalAndMovesOn) {
+  FakeTeam world(twoRooms(), {{1.0, 1.0, 0.0}});
+  world.wheels_blocked[0] = true;
+  Ours ours;
+  ExecutorParams p;
+  p.progress_window = 10.0;
+  Executor ex(team(1), ours.plugins(), p);
+  world.run(ex, 60.0, 101.0);
+  const RobotRecord& r = ex.record(0);
+  EXPECT_GE(r.goals_failed, 2) << r.last_event;
+  EXPECT_GE(r.goals_issued.size(), 2u);
+  EXPECT_GE(r.blacklist.size(), 1u);
+  // every failed goal was blacklisted: no goal is issued twice within the expiry
+  for (std::size_t a = 0; a < r.goals_issued.size(); ++a)
+    for (std::size_t b = a + 1; b < r.goals_issued.size(); ++b)
+      EXPECT_GT(distance(r.goals_issued[a], r.goals_issued[b]), 0.01);
+}
+
+TEST(Executor, RejectsAnIncompleteSetOfPlugins) {
+  Ours ours;
+  ExecutorPlugins p = ours.plugins();
+  p.planner = nullptr;
+  EXPECT_THROW(Executor(team(2), p), PluginError);
+  p = ours.plugins();
+  p.detectors.clear();
+  EXPECT_THROW(Executor(team(2), p), PluginError);
+  Executor ex(team(2), ours.plugins());
+  FakeTeam world(twoRooms(), {{1.0, 1.0, 0.0}});
+  EXPECT_THROW(ex.maybeDecide(0.0, world.inputs()), PluginError);  // 1 input for a team of 2
+}
