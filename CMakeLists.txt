@@ -60,7 +60,8 @@ add_library(acslam_core
   core/src/map_tools.cpp
   core/src/parameters.cpp
   core/src/plugin.cpp
-  core/src/plugin_catalog.cpp)
+  core/src/plugin_catalog.cpp
+  core/src/report.cpp)
 target_compile_options(acslam_core PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(acslam_core ${OpenCV_LIBS} yaml-cpp ${TINYXML2_LIBRARIES} ${OCTOMAP_LIBRARIES})
 

@@ -1,6 +1,5 @@
 // acslam_sim: world-info, the simulator demo and the simulator benchmark (plain C++, no ROS).
 // Bad input is one line on stderr and exit code 2.
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "acslam/errors.h"
+#include "acslam/report.h"
 #include "acslam/map_tools.h"
 #include "acslam/sim/simulator.h"
 #include "acslam/mapping/grid_merge.h"
@@ -28,6 +28,9 @@
 #include "acslam/slam/agent_slam.h"
 
 namespace {
+
+using acslam::jsonEscape;
+using acslam::peakRssMb;
 
 using Clock = std::chrono::steady_clock;
 using acslam::sim::AgentType;
@@ -44,20 +47,6 @@ double toDouble(const std::string& flag, const std::string& s) {
 }
 
 
-double peakRssMb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return ru.ru_maxrss / 1024.0;
-}
-
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o;
-}
 
 int cmdWorldInfo(const std::vector<std::string>& args) {
   if (args.size() != 1) throw UsageError("usage: world-info WORLD.yaml");

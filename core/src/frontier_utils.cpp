@@ -1,8 +1,7 @@
 #include "acslam/frontier_utils.h"
 
-#include <map>
-
 #include <limits>
+#include <map>
 
 #include "acslam/errors.h"
 #include "acslam/parameters.h"

@@ -1,7 +1,5 @@
 #include "acslam/experiment/runner.h"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "acslam/errors.h"
+#include "acslam/report.h"
 #include "acslam/fs_utils.h"
 #include "acslam/map_tools.h"
 #include "acslam/metrics/map_quality.h"
@@ -74,20 +73,6 @@ void readSection(const YAML::Node& root, const std::string& file, const std::str
   }
 }
 
-double peakRssMb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return ru.ru_maxrss / 1024.0;
-}
-
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o;
-}
 
 Pose2D relative(const Pose2D& base, const Pose2D& p) {
   const double c = std::cos(base.yaw), s = std::sin(base.yaw);
