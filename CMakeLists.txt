@@ -49,6 +49,7 @@ add_library(acslam_core
   core/src/slam/rgbd_frame.cpp
   core/src/slam/tracker.cpp
   core/src/slam/uncertainty.cpp
+  core/src/exploration/assignment.cpp
   core/src/exploration/executor.cpp
   core/src/exploration/map_measures.cpp
   core/src/exploration/path_follower.cpp
@@ -85,9 +86,11 @@ target_link_libraries(acslam_sim_cli acslam_sim)
 add_library(acslam_plugin_algorithms
   plugins/frontier_detectors/opencv_frontier_detector.cpp
   plugins/frontier_detectors/wavefront_frontier_detector.cpp
+  plugins/frontier_detectors/rrt_frontier_detector.cpp
   plugins/frontier_filters/basic_filters.cpp
   plugins/frontier_filters/exploration_filters.cpp
   plugins/utilities/utilities.cpp
+  plugins/utilities/spanning_tree_utility.cpp
   plugins/allocators/allocators.cpp
   plugins/relocalization/relocalization.cpp
   plugins/planners/ompl_planner.cpp)
@@ -157,7 +160,7 @@ if(CATKIN_ENABLE_TESTING)
       ACSLAM_SHARED_DIR="${ACSLAM_REAL_SOURCE_DIR}/../shared")
   # Algorithm tests: plain gtest, no ROS master, no pluginlib.
   foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty test_pose_graph
-            test_exploration_plugins test_executor)
+            test_exploration_plugins test_executor test_baseline_plugins)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})

@@ -39,4 +39,30 @@
     <param name="start_search_radius" type="double" default="1.0" min="0" max="10"
            description="if the robot's cell is not free, start from the nearest free cell within this radius (m)"/>
   </class>
+  <class name="acslam::RrtFrontierDetector" type="acslam::RrtFrontierDetector"
+         base_class_type="acslam::FrontierDetector">
+    <description>
+      rrt_exploration's global and local RRT frontier detectors: trees grown over the map's
+      extent; a steered segment that reaches unknown space detects a frontier point (the local
+      tree is then re-rooted at the robot). Detected points are kept while their cell is unknown.
+    </description>
+    <param name="map" type="string" default="merged" choices="local,merged,iou"
+           description="which map of the context the trees grow on"/>
+    <param name="trees" type="string" default="both" choices="both,global,local"
+           description="which trees grow"/>
+    <param name="global_eta" type="double" default="1.0" min="0.01" max="100"
+           description="steering step of the global tree (m); the paper's launch uses 1.0"/>
+    <param name="local_eta" type="double" default="0.75" min="0.01" max="100"
+           description="steering step of the local tree (m); the paper's launch uses 0.75"/>
+    <param name="iterations" type="int" default="100" min="1" max="100000"
+           description="samples per tree and decision cycle (the authors' 10 Hz loop makes 10 per second)"/>
+    <param name="max_points" type="int" default="300" min="1" max="100000"
+           description="detected points remembered per robot (oldest dropped)"/>
+    <param name="seed" type="int" default="1" min="0" max="1000000"
+           description="seed of the per-robot random generator (combined with the robot index)"/>
+    <param name="free_threshold" type="int" default="25" min="1" max="100"
+           description="cells with 0 &lt;= value &lt; this are free"/>
+    <param name="occupied_threshold" type="int" default="65" min="1" max="100"
+           description="cells with value &gt;= this stop a segment as an obstacle"/>
+  </class>
 </library>

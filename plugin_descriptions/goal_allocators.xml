@@ -7,4 +7,8 @@
   <class name="acslam::GreedyAllocator" type="acslam::GreedyAllocator" base_class_type="acslam::GoalAllocator">
     <description>Each robot takes its own best candidate; no coordination (MEXP).</description>
   </class>
+  <class name="acslam::DecentralizedAllocator" type="acslam::DecentralizedAllocator" base_class_type="acslam::GoalAllocator">
+    <description>DCM: no central server; each robot asking for a goal solves the Hungarian assignment of the robots asking this cycle to the shared candidates (cost = -utility) and keeps its own row. Candidates near another robot's current goal are dropped.</description>
+    <param name="exclusion_radius" type="double" default="0.5" min="0" max="100" description="candidates this close (m) to another robot's current goal are not offered"/>
+  </class>
 </library>

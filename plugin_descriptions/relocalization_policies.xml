@@ -12,4 +12,10 @@
   <class name="acslam::NoRelocalization" type="acslam::NoRelocalization" base_class_type="acslam::RelocalizationPolicy">
     <description>Never interrupts exploration.</description>
   </class>
+  <class name="acslam::ExplorbRecoveryPolicy" type="acslam::ExplorbRecoveryPolicy" base_class_type="acslam::RelocalizationPolicy">
+    <description>explORB-SLAM's lost recovery (MEXP): LOST -> turn in place; still LOST -> the keyframe within the squared-distance ring [min_d2, max_d2] that holds the most map points.</description>
+    <param name="min_d2" type="double" default="0.2" min="0" max="10000" description="least squared planar distance (m2) of a recovery keyframe"/>
+    <param name="max_d2" type="double" default="2.0" min="0" max="10000" description="largest squared planar distance (m2) of a recovery keyframe"/>
+    <param name="max_attempts" type="int" default="2" min="1" max="1000" description="recovery actions per LOST episode before the robot explores on (acslam's addition for liveness)"/>
+  </class>
 </library>

@@ -158,7 +158,7 @@ TEST(ExperimentCli, ShortRunWritesTheSummaryAndBadInputIsRejected) {
                                      "o: {plugin: acslam::OpenCvFrontierDetector}\ng: {plugin: acslam::GreedyAllocator}\n"
                                      "p: {plugin: acslam::OmplPlanner}\nexecutor: {max_speed: 3}\n");
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"--world " + world + " --method nosuch --out " + dir + "/run", "presets: ours"},
+      {"--world " + world + " --method nosuch --out " + dir + "/run", "presets: dcm, mexp, ours"},
       {"--world " + world + " --method " + dir + "/bad_key.yaml --out " + dir + "/run", "executor.goal_timeot"},
       {"--world " + world + " --method " + dir + "/bad_range.yaml --out " + dir + "/run", "executor.max_speed = '3'"},
       {"--world " + dir + "/none.yaml --out " + dir + "/run", "none.yaml"},

@@ -51,9 +51,10 @@ TEST(ParamSpec, RangeCheckAndText) {
 TEST(PluginCatalog, ReadsPackageDescriptions) {
   const PluginCatalog cat = packageCatalog();
   EXPECT_EQ(cat.typeNames("acslam::FrontierDetector"),
-            (std::vector<std::string>{"acslam::OpenCvFrontierDetector", "acslam::WavefrontFrontierDetector"}));
+            (std::vector<std::string>{"acslam::OpenCvFrontierDetector", "acslam::RrtFrontierDetector",
+                                      "acslam::WavefrontFrontierDetector"}));
   EXPECT_EQ(cat.typeNames("acslam::FrontierFilter"),
-            (std::vector<std::string>{"acslam::BlacklistFilter", "acslam::IouFrontierFilter", "acslam::MergePointsFilter",
+            (std::vector<std::string>{"acslam::BlacklistFilter", "acslam::IouFrontierFilter", "acslam::MeanShiftFilter", "acslam::MergePointsFilter",
                                       "acslam::MinSizeFilter", "acslam::PassThroughFilter"}));
   EXPECT_EQ(cat.typeNames("acslam::PathPlanner"), (std::vector<std::string>{"acslam::OmplPlanner"}));
   const auto* d = cat.find("acslam::FrontierFilter", "acslam::MinSizeFilter");
@@ -127,7 +128,7 @@ TEST(Config, UnknownPluginTypeListsDeclaredTypes) {
   EXPECT_TRUE(has(e, "test.yaml:3")) << e;
   EXPECT_TRUE(has(e, "'d'")) << e;
   EXPECT_TRUE(has(e, "acslam::NoSuchDetector")) << e;
-  EXPECT_TRUE(has(e, "acslam::OpenCvFrontierDetector, acslam::WavefrontFrontierDetector")) << e;
+  EXPECT_TRUE(has(e, "acslam::OpenCvFrontierDetector, acslam::RrtFrontierDetector, acslam::WavefrontFrontierDetector")) << e;
 }
 
 TEST(Config, FilterTypeInDetectorSlotIsUnknown) {

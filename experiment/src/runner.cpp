@@ -32,6 +32,7 @@ struct Key {
   double* value;
   double min, max;
   bool integer;
+  bool* flag = nullptr;  // a boolean key instead of a number
 };
 
 std::string formatNode(const YAML::Node& n) {
@@ -56,13 +57,21 @@ void readSection(const YAML::Node& root, const std::string& file, const std::str
       for (const auto& [k, v] : keys) accepted += (accepted.empty() ? "" : ", ") + k;
       throw ConfigError(file, where + ": unknown key (accepted: " + accepted + ")");
     }
+    const Key& k = it->second;
+    if (k.flag) {
+      try {
+        *k.flag = kv.second.as<bool>();
+      } catch (const YAML::Exception&) {
+        throw ConfigError(file, where + " = " + formatNode(kv.second) + ": not a boolean (true or false)");
+      }
+      continue;
+    }
     double v = 0;
     try {
       v = kv.second.as<double>();
     } catch (const YAML::Exception&) {
       throw ConfigError(file, where + " = " + formatNode(kv.second) + ": not a number");
     }
-    const Key& k = it->second;
     if (!(v >= k.min && v <= k.max) || (k.integer && v != std::floor(v))) {
       std::ostringstream r;
       r << where << " = " << formatNode(kv.second) << ": out of range [" << k.min << ", " << k.max << "]"
@@ -122,6 +131,8 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"min_goal_distance", {&e.min_goal_distance, 0, 100, false}},
                {"explored_radius", {&e.explored_radius, 0, 100, false}},
                {"turn_rate", {&e.turn_rate, 0.05, 1.5, false}},
+               {"share_frontiers", {nullptr, 0, 0, false, &e.share_frontiers}},
+               {"plan_on_local_map", {nullptr, 0, 0, false, &e.plan_on_local_map}},
                {"max_speed", {&f.max_speed, 0.01, 0.5, false}},
                {"max_turn_rate", {&f.max_turn_rate, 0.05, 1.5, false}},
                {"lookahead", {&f.lookahead, 0.05, 10, false}},
@@ -270,6 +281,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
       in[i].state = slam[i]->tracker().state();
       in[i].dopt = slam[i]->dOptimality();
       in[i].grid = &slam[i]->grid();
+      in[i].graph = &slam[i]->graphView();
       in[i].scan = scans[i];
     }
     return in;

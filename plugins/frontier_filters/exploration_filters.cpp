@@ -142,4 +142,84 @@ Frontiers BlacklistFilter::filter(const ExplorationContext& context, Frontiers f
   return frontiers;
 }
 
+void MeanShiftFilter::onInitialize() {
+  const ParamSet& p = parameters();
+  map_ = p.getString("map");
+  bandwidth_ = p.getDouble("bandwidth");
+  clearance_ = p.getDouble("clearance");
+  gain_radius_ = p.getDouble("gain_radius");
+  min_gain_ = p.getDouble("min_gain");
+  thr_.occupied_from = static_cast<int>(p.getInt("occupied_threshold"));
+}
+
+Frontiers MeanShiftFilter::meanShift(const Frontiers& points, double bandwidth) {
+  struct Centre {
+    Point2D p;
+    int members = 0;
+  };
+  const double bw2 = bandwidth * bandwidth;
+  std::vector<Centre> centres;
+  for (const Frontier& seed : points) {
+    Point2D m = seed.point;
+    int members = 0;
+    for (int it = 0; it < 300; ++it) {
+      double sx = 0, sy = 0;
+      int n = 0;
+      for (const Frontier& q : points) {
+        const double dx = q.point.x - m.x, dy = q.point.y - m.y;
+        if (dx * dx + dy * dy <= bw2) {
+          sx += q.point.x;
+          sy += q.point.y;
+          ++n;
+        }
+      }
+      if (n == 0) break;
+      const Point2D next{sx / n, sy / n};
+      members = n;
+      const bool done = distance(next, m) < 1e-3 * bandwidth;
+      m = next;
+      if (done) break;
+    }
+    centres.push_back({m, members});
+  }
+  // most populated first (stable: input order on ties), near-duplicates removed
+  std::stable_sort(centres.begin(), centres.end(), [](const Centre& a, const Centre& b) { return a.members > b.members; });
+  Frontiers out;
+  for (const Centre& c : centres) {
+    bool near = false;
+    for (const Frontier& k : out) near = near || distance(k.point, c.p) < bandwidth;
+    if (near) continue;
+    Frontier f;
+    f.point = f.centroid = c.p;
+    f.size = c.members;
+    out.push_back(f);
+  }
+  return out;
+}
+
+Frontiers MeanShiftFilter::filter(const ExplorationContext& context, Frontiers frontiers) {
+  requireInitialized("MeanShiftFilter::filter");
+  if (frontiers.empty()) return frontiers;
+  Frontiers centres = meanShift(frontiers, bandwidth_);
+  for (Frontier& c : centres) c.source = id();
+  const GridMap* map = context.map(map_);
+  if (!map || map->empty()) return centres;
+  Frontiers out;
+  const int r = static_cast<int>(std::ceil(clearance_ / map->resolution()));
+  for (const Frontier& c : centres) {
+    const Cell cc = map->worldToCellUnchecked(c.point);
+    bool blocked = false;
+    for (int dy = -r; dy <= r && !blocked; ++dy)
+      for (int dx = -r; dx <= r && !blocked; ++dx) {
+        if (!map->inBounds(cc.x + dx, cc.y + dy)) continue;
+        if (distance(map->cellCenter(cc.x + dx, cc.y + dy), c.point) > clearance_) continue;
+        blocked = thr_.isOccupied(map->at(cc.x + dx, cc.y + dy));
+      }
+    if (blocked) continue;
+    if (unknownAreaDisc(*map, c.point, gain_radius_) < min_gain_) continue;
+    out.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace acslam

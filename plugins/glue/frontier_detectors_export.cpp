@@ -7,3 +7,7 @@
 
 PLUGINLIB_EXPORT_CLASS(acslam::OpenCvFrontierDetector, acslam::FrontierDetector)
 PLUGINLIB_EXPORT_CLASS(acslam::WavefrontFrontierDetector, acslam::FrontierDetector)
+
+#include "acslam/plugins/rrt_frontier_detector.h"
+
+PLUGINLIB_EXPORT_CLASS(acslam::RrtFrontierDetector, acslam::FrontierDetector)

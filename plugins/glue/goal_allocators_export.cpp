@@ -5,3 +5,4 @@
 
 PLUGINLIB_EXPORT_CLASS(acslam::RewardMatrixAllocator, acslam::GoalAllocator)
 PLUGINLIB_EXPORT_CLASS(acslam::GreedyAllocator, acslam::GoalAllocator)
+PLUGINLIB_EXPORT_CLASS(acslam::DecentralizedAllocator, acslam::GoalAllocator)

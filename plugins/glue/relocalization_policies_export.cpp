@@ -5,3 +5,4 @@
 
 PLUGINLIB_EXPORT_CLASS(acslam::SavedGoalEntropyPolicy, acslam::RelocalizationPolicy)
 PLUGINLIB_EXPORT_CLASS(acslam::NoRelocalization, acslam::RelocalizationPolicy)
+PLUGINLIB_EXPORT_CLASS(acslam::ExplorbRecoveryPolicy, acslam::RelocalizationPolicy)

@@ -5,3 +5,8 @@
 
 PLUGINLIB_EXPORT_CLASS(acslam::PathEntropyUtility, acslam::UtilityFunction)
 PLUGINLIB_EXPORT_CLASS(acslam::InformationGainUtility, acslam::UtilityFunction)
+
+#include "acslam/plugins/spanning_tree_utility.h"
+
+PLUGINLIB_EXPORT_CLASS(acslam::SpanningTreeUtility, acslam::UtilityFunction)
+PLUGINLIB_EXPORT_CLASS(acslam::DcmUtility, acslam::UtilityFunction)

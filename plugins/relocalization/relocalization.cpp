@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <sstream>
+#include <unordered_map>
 
+#include "acslam/errors.h"
 #include "acslam/exploration/map_measures.h"
 
 namespace acslam {
@@ -59,6 +61,71 @@ RelocalizationDecision SavedGoalEntropyPolicy::decide(const ExplorationContext& 
   std::ostringstream why;
   if (lost) why << "LOST";
   else why << "D-opt " << dopt << " > D_MAX " << d_max_;
+  d.reason = why.str();
+  return d;
+}
+
+void ExplorbRecoveryPolicy::onInitialize() {
+  min_d2_ = parameters().getDouble("min_d2");
+  max_d2_ = parameters().getDouble("max_d2");
+  max_attempts_ = static_cast<int>(parameters().getInt("max_attempts"));
+  if (max_d2_ < min_d2_)
+    throw PluginError("ExplorbRecoveryPolicy '" + id() + "': max_d2 " + std::to_string(max_d2_) + " < min_d2 " +
+                         std::to_string(min_d2_));
+}
+
+RelocalizationDecision ExplorbRecoveryPolicy::decide(const ExplorationContext& context) {
+  requireInitialized("ExplorbRecoveryPolicy::decide");
+  RelocalizationDecision d;
+  const RobotState& self = context.self();
+  if (self.slam_state != SlamState::Lost) {
+    turned_[self.name] = false;
+    attempts_[self.name] = 0;
+    return d;
+  }
+  int& attempts = attempts_[self.name];
+  if (attempts >= max_attempts_) return d;
+  ++attempts;
+  bool& turned = turned_[self.name];
+  if (!turned || !self.pose_graph) {
+    turned = true;
+    d.action = RelocalizationDecision::Action::TurnInPlace;
+    d.target = {self.pose.x, self.pose.y, std::remainder(self.pose.yaw + M_PI, 2 * M_PI)};
+    d.reason = "LOST: turn in place";
+    return d;
+  }
+  const PoseGraphView& g = *self.pose_graph;
+  std::unordered_map<int, int> points;
+  for (const auto& mp : g.points)
+    for (int kf : mp.observed_by) ++points[kf];
+  const Pose2D& o = self.slam_origin;
+  const double co = std::cos(o.yaw), so = std::sin(o.yaw);
+  int best = -1;
+  Pose2D target;
+  for (const auto& n : g.nodes) {
+    // the keyframe's camera centre and optical axis in the common frame
+    const double x = n.pose(0, 3), y = n.pose(1, 3);
+    const Point2D c{o.x + co * x - so * y, o.y + so * x + co * y};
+    const double dx = c.x - self.pose.x, dy = c.y - self.pose.y, d2 = dx * dx + dy * dy;
+    if (d2 < min_d2_ || d2 > max_d2_) continue;
+    const auto it = points.find(n.id);
+    const int count = it == points.end() ? 0 : it->second;
+    if (count > best) {
+      best = count;
+      target = {c.x, c.y, std::atan2(n.pose(1, 2), n.pose(0, 2)) + o.yaw};
+    }
+  }
+  turned = false;  // the next LOST decision starts with a turn again
+  if (best < 0) {
+    d.action = RelocalizationDecision::Action::TurnInPlace;
+    d.target = {self.pose.x, self.pose.y, std::remainder(self.pose.yaw + M_PI, 2 * M_PI)};
+    d.reason = "LOST: no keyframe within the recovery ring, turn in place";
+    return d;
+  }
+  d.action = RelocalizationDecision::Action::GoTo;
+  d.target = target;
+  std::ostringstream why;
+  why << "LOST: to the keyframe seeing " << best << " map points";
   d.reason = why.str();
   return d;
 }

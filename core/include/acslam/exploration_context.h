@@ -54,7 +54,8 @@ struct RobotState {
   SlamState slam_state = SlamState::NotInitialized;
   double dopt = 0.0;               // edge D-optimality scalar (higher = more uncertain)
   const GridMap* local_map = nullptr;
-  const PoseGraphView* pose_graph = nullptr;
+  const PoseGraphView* pose_graph = nullptr;  // in the agent's SLAM frame (3D, z up)
+  Pose2D slam_origin;              // common <- the agent's SLAM frame (pose_graph's frame)
 };
 
 struct ExplorationContext {

@@ -69,6 +69,10 @@ void Executor::updateMaps(const std::vector<AgentInput>& in) {
   iou_ = ground_maps.size() >= 2 ? computeIou(ground_maps) : IouMap();
 }
 
+const GridMap& Executor::planningMap(std::size_t agent) const {
+  return params_.plan_on_local_map ? local_.at(agent) : ground_map_;
+}
+
 ExplorationContext Executor::context(std::size_t agent, const std::vector<AgentInput>& in) const {
   ExplorationContext c;
   c.robot = static_cast<int>(agent);
@@ -84,6 +88,7 @@ ExplorationContext Executor::context(std::size_t agent, const std::vector<AgentI
     r.dopt = in[i].dopt;
     r.local_map = local_[i].empty() ? nullptr : &local_[i];
     r.pose_graph = in[i].graph;
+    r.slam_origin = team_[i].start;
     c.robots.push_back(r);
   }
   c.merged_map = ground_map_.empty() ? nullptr : &ground_map_;
@@ -158,7 +163,7 @@ void Executor::consultRelocalization(std::size_t i, double t, const std::vector<
     r.last_event = "relocalize: turn in place (" + d.reason + ")";
     return;
   }
-  const PlanResult plan = plugins_.planner->plan(ground_map_, pose, d.target);
+  const PlanResult plan = plugins_.planner->plan(planningMap(i), pose, d.target);
   if (!plan.ok()) {
     r.last_event = "relocalization target unreachable (" + std::string(toString(plan.status)) + ")";
     return;
@@ -191,8 +196,8 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
     bl.erase(std::remove_if(bl.begin(), bl.end(), [&](const auto& e) { return t - e.second > params_.blacklist_expiry; }),
              bl.end());
     // a goal whose surroundings someone has mapped meanwhile is done (not saved: not visited)
-    if (r.mode == RobotMode::Exploring && !ground_map_.empty() &&
-        unknownFractionDisc(ground_map_, r.goal, params_.explored_radius) == 0.0) {
+    if (r.mode == RobotMode::Exploring && !planningMap(i).empty() &&
+        unknownFractionDisc(planningMap(i), r.goal, params_.explored_radius) == 0.0) {
       finishGoal(i, t, GoalOutcome::Abandoned, "goal area explored");
     }
   }
@@ -215,12 +220,13 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
     if (records_[i].mode == RobotMode::Idle) requesters.push_back(i);
   if (!requesters.empty()) {
     Frontiers all;
-    for (std::size_t i : ground) all.insert(all.end(), records_[i].latest.begin(), records_[i].latest.end());
+    if (params_.share_frontiers)
+      for (std::size_t i : ground) all.insert(all.end(), records_[i].latest.begin(), records_[i].latest.end());
     std::vector<std::vector<GoalCandidate>> candidates(team_.size());
     for (std::size_t i : requesters) {
       const ExplorationContext ctx = context(i, in);
       t0 = Clock::now();
-      Frontiers list = all;
+      Frontiers list = params_.share_frontiers ? all : records_[i].latest;
       for (FrontierFilter* f : plugins_.server_filters) {
         try {
           list = f->filter(ctx, std::move(list));
@@ -238,7 +244,7 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
         GoalCandidate c;
         c.frontier = f;
         const PlanResult plan =
-            plugins_.planner->plan(ground_map_, pose, {f.point.x, f.point.y, std::atan2(f.point.y - pose.y, f.point.x - pose.x)});
+            plugins_.planner->plan(planningMap(i), pose, {f.point.x, f.point.y, std::atan2(f.point.y - pose.y, f.point.x - pose.x)});
         if (!plan.ok()) records_[i].blacklist.emplace_back(f.point, t);  // not offered again until it expires
         c.reachable = plan.ok();
         c.path = plan.path;
@@ -291,7 +297,7 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
         startGoal(i, t, chosen->frontier.point, chosen->path, RobotMode::Exploring);
         records_[i].last_event = "goal";
       } else if (goal) {
-        const PlanResult plan = plugins_.planner->plan(ground_map_, pose, {goal->x, goal->y, 0.0});
+        const PlanResult plan = plugins_.planner->plan(planningMap(i), pose, {goal->x, goal->y, 0.0});
         if (plan.ok()) startGoal(i, t, *goal, plan.path, RobotMode::Exploring);
         else startTurn(i, pose);
       } else {
@@ -356,9 +362,9 @@ VelocityCommand Executor::control(std::size_t i, double t, const AgentInput& inp
     finishGoal(i, t, GoalOutcome::Failed, "no progress");
     return {};
   }
-  if (t - r.last_plan >= params_.replan_period && !ground_map_.empty()) {
+  if (t - r.last_plan >= params_.replan_period && !planningMap(i).empty()) {
     r.last_plan = t;
-    const PlanResult plan = plugins_.planner->plan(ground_map_, pose, {r.goal.x, r.goal.y, 0.0});
+    const PlanResult plan = plugins_.planner->plan(planningMap(i), pose, {r.goal.x, r.goal.y, 0.0});
     if (!plan.ok()) {
       finishGoal(i, t, GoalOutcome::Failed, std::string("no path (") + toString(plan.status) + ")");
       return {};

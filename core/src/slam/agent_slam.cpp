@@ -98,4 +98,33 @@ Matrix6d AgentSlam::latestCovariance() const {
   return n > 1 ? tracker_.graph().marginalCovariance(n - 1) : Matrix6d::Zero();
 }
 
+const PoseGraphView& AgentSlam::graphView() const {
+  const auto& kfs = tracker_.keyframes();
+  if (kfs.size() == view_keyframes_ && tracker_.loopClosures() == view_loops_) return view_;
+  // without a new loop closure the keyframes already in the view have not moved: append
+  const bool append = tracker_.loopClosures() == view_loops_ && kfs.size() > view_keyframes_;
+  const std::size_t first = append ? view_keyframes_ : 0;
+  view_keyframes_ = kfs.size();
+  view_loops_ = tracker_.loopClosures();
+  if (!append) {
+    view_.nodes.clear();
+    view_.points.clear();
+  }
+  view_.edges.clear();
+  for (std::size_t i = first; i < kfs.size(); ++i) {
+    const Keyframe& k = kfs[i];
+    view_.nodes.push_back({k.id, k.world_T_camera.matrix()});
+    for (std::size_t j = 0; j < k.frame.points.size(); ++j) {
+      if (!k.frame.hasDepth(j)) continue;
+      PoseGraphView::MapPoint p;
+      p.position = k.world_T_camera * k.frame.points[j];
+      p.observed_by = {k.id};
+      view_.points.push_back(std::move(p));
+    }
+  }
+  for (const auto& e : tracker_.edges())
+    view_.edges.push_back({e.from, e.to, e.type == PoseGraphEdge::Type::LoopClosure, e.information});
+  return view_;
+}
+
 }  // namespace acslam

@@ -36,6 +36,11 @@ struct ExecutorParams {
   double min_goal_distance = 0.25;   // m: candidates closer to the robot are dropped
   double explored_radius = 0.3;      // m: a goal whose disc has no unknown cell left is done
   double turn_rate = 0.8;            // rad/s of the turn in place when no goal is found
+  // The server stage sees every robot's frontiers (true: the paper, DCM) or only the asking
+  // robot's own (false: MEXP, one explORB-SLAM per robot without coordination).
+  bool share_frontiers = true;
+  // Paths are planned on the robot's own map instead of the ground robots' merged map (MEXP).
+  bool plan_on_local_map = false;
   PathFollowerParams follower;
 };
 
@@ -119,6 +124,7 @@ class Executor {
 
  private:
   void updateMaps(const std::vector<AgentInput>& in);
+  const GridMap& planningMap(std::size_t agent) const;
   ExplorationContext context(std::size_t agent, const std::vector<AgentInput>& in) const;
   void consultRelocalization(std::size_t i, double t, const std::vector<AgentInput>& in);
   void startGoal(std::size_t i, double t, const Point2D& goal, Path path, RobotMode mode);

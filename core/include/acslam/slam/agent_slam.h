@@ -11,6 +11,7 @@
 
 #include <memory>
 
+#include "acslam/exploration_context.h"
 #include "acslam/mapping/octo_mapper.h"
 #include "acslam/slam/tracker.h"
 
@@ -53,6 +54,11 @@ class AgentSlam {
   // Marginal covariance of the newest keyframe.
   Matrix6d latestCovariance() const;
   const AgentSlamTiming& timing() const { return timing_; }
+  // The pose graph as the exploration stages read it (PoseGraphView): keyframes with their
+  // camera poses, the edges with their information, and each keyframe's map points (valid-depth
+  // keypoints, in the world frame, observed by that keyframe). Rebuilt only when a keyframe was
+  // added or a loop closure moved them.
+  const PoseGraphView& graphView() const;
 
  private:
   void insertKeyframe(const Keyframe& k, bool lazy = false);
@@ -69,6 +75,9 @@ class AgentSlam {
   std::vector<Eigen::Vector3d> inserted_at_;  // keyframe positions used in the current map
   bool rebuild_pending_ = false;
   double last_rebuild_ = -1e9;
+  mutable PoseGraphView view_;
+  mutable std::size_t view_keyframes_ = 0;
+  mutable int view_loops_ = -1;
 };
 
 }  // namespace acslam

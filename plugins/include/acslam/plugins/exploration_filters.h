@@ -6,9 +6,16 @@
 //   keeps those with at least per_unk % unknown cells in the square window of radius rad, the
 //   window then grown step by step while more than max_pts remain (see the class comment).
 // - BlacklistFilter: drops points near the goals this robot failed to reach.
+// - MeanShiftFilter (rrt_exploration / explORB-SLAM's filter): flat-kernel mean shift of the
+//   points with `bandwidth` (every point a seed, shifted to the mean of the points within the
+//   bandwidth until it moves less than 1e-3 bandwidth; converged centres closer than the
+//   bandwidth to a centre with more points are dropped, as scikit-learn does); a centre is then
+//   deleted when an occupied cell lies within `clearance` of it (the costmap test) or the
+//   unknown area within gain_radius is below min_gain m2.
 #pragma once
 
 #include "acslam/frontier_filter.h"
+#include "acslam/grid_map.h"
 #include "acslam/plugins/opencv_frontier_detector.h"
 
 namespace acslam {
@@ -60,6 +67,21 @@ class BlacklistFilter : public FrontierFilter {
 
  private:
   double radius_ = 0.5;
+};
+
+class MeanShiftFilter : public FrontierFilter {
+ public:
+  Frontiers filter(const ExplorationContext& context, Frontiers frontiers) override;
+  // The clustering alone: centres with their member counts as size.
+  static Frontiers meanShift(const Frontiers& points, double bandwidth);
+
+ protected:
+  void onInitialize() override;
+
+ private:
+  std::string map_ = "merged";
+  double bandwidth_ = 0.3, clearance_ = 0.2, gain_radius_ = 0.5, min_gain_ = 0.2;
+  OccupancyThresholds thr_;
 };
 
 }  // namespace acslam

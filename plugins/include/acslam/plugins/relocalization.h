@@ -6,6 +6,14 @@
 //   robot reported (dopt_reference: initial), or as is (absolute); see the README on the scale.
 //   Saved goals nearer than min_distance are skipped; after a trigger the policy waits
 //   cooldown s before it triggers again (the authors trigger once per reached goal).
+// - ExplorbRecoveryPolicy, explORB-SLAM's own lost recovery (MEXP): when SLAM is LOST the
+//   robot first turns in place (explORB-SLAM rotates 180 degrees; the executor's turn is a full
+//   circle, which includes it); if it is still LOST afterwards it goes to the keyframe whose
+//   planar squared distance from it is within [min_d2, max_d2] (0.2 - 2.0 m^2, as the authors
+//   compare squared distances) and that holds the most map points; with no such keyframe it
+//   turns again. Back to OK resets the sequence. D-optimality is not used. acslam's addition
+//   for liveness: after max_attempts recovery actions in one LOST episode the robot explores
+//   on (explORB-SLAM would keep trying for as long as it stays LOST).
 // - NoRelocalization: never interrupts exploration (DCM).
 #pragma once
 
@@ -30,6 +38,20 @@ class SavedGoalEntropyPolicy : public RelocalizationPolicy {
   int min_saved_ = 1;
   bool on_lost_ = true, relative_ = true;
   std::map<std::string, double> reference_, last_trigger_;
+};
+
+class ExplorbRecoveryPolicy : public RelocalizationPolicy {
+ public:
+  RelocalizationDecision decide(const ExplorationContext& context) override;
+
+ protected:
+  void onInitialize() override;
+
+ private:
+  double min_d2_ = 0.2, max_d2_ = 2.0;
+  int max_attempts_ = 2;
+  std::map<std::string, bool> turned_;
+  std::map<std::string, int> attempts_;
 };
 
 class NoRelocalization : public RelocalizationPolicy {

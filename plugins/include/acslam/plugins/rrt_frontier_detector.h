@@ -1,0 +1,57 @@
+// RrtFrontierDetector (rrt_exploration, used by the paper and by explORB-SLAM): a global and a
+// local RRT grown over the configured map. Each iteration samples a point uniformly over the
+// map's extent, takes the nearest vertex (linear scan, ties to the last), steers towards the
+// sample by at most eta, and marches the segment in steps of 0.2 cells: an occupied cell ends
+// it (obstacle, nothing added), an unknown cell reached from a free cell ends it as a frontier
+// point (the point where the march stopped is detected; the local tree is then re-rooted at
+// the robot; unknown space entered from anything but a free cell detects nothing), and an
+// all-free segment adds the new vertex. The global tree is rooted at the robot's first
+// position and never reset. Detected points are remembered (at most max_points, oldest
+// dropped) and returned while their cell is still unknown, as rrt_exploration's filter keeps
+// them until they are mapped. Trees, memory and random generator are kept per robot; the
+// generator is seeded from `seed` and the robot's index, so a run is deterministic.
+#pragma once
+
+#include <map>
+#include <random>
+#include <string>
+
+#include "acslam/frontier_detector.h"
+#include "acslam/grid_map.h"
+
+namespace acslam {
+
+class RrtFrontierDetector : public FrontierDetector {
+ public:
+  Frontiers detect(const ExplorationContext& context) override;
+
+  enum class March { Obstacle, Frontier, Free };
+  // The march from a to b (b within eta of a); `reached` receives the point where it stopped.
+  March march(const GridMap& map, const Point2D& a, const Point2D& b, Point2D* reached) const;
+  static Point2D steer(const Point2D& from, const Point2D& to, double eta);
+  // Vertices of a robot's trees (for tests and pictures).
+  std::size_t globalTreeSize(const std::string& robot) const;
+  std::size_t localTreeSize(const std::string& robot) const;
+
+ protected:
+  void onInitialize() override;
+
+ private:
+  struct Trees {
+    std::vector<Point2D> global, local;
+    std::vector<Point2D> detected;
+    std::mt19937 rng;
+  };
+  // One iteration of a tree; true when it detected a frontier point.
+  bool grow(const GridMap& map, std::vector<Point2D>& tree, double eta, std::mt19937& rng, Point2D* detected) const;
+
+  std::string map_ = "merged";
+  OccupancyThresholds thr_;
+  double global_eta_ = 1.0, local_eta_ = 0.75;
+  int iterations_ = 100, max_points_ = 300;
+  bool use_global_ = true, use_local_ = true;
+  unsigned seed_ = 1;
+  std::map<std::string, Trees> trees_;
+};
+
+}  // namespace acslam

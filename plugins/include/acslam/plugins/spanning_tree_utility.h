@@ -1,0 +1,61 @@
+// SpanningTreeUtility, MEXP's (explORB-SLAM's) utility: how well connected the robot's pose
+// graph would be after going to the frontier. The graph G of the robot's SLAM (keyframes,
+// edges weighted by their D-optimality) is hallucinated along the planned path: one new node
+// every node_spacing metres of path (the last at the frontier), each linked to the keyframes
+// that see at least min_covisible of the map points in its camera frustum (information
+// H = sum J^T J of the reprojection Jacobians over those points, times min(1, c / full_covisible))
+// and to the previous node by an odometry edge carrying the information of the graph's last
+// edge; all new edges are scaled by (1 + sigma), sigma the unknown fraction within
+// sigma_radius of the frontier (no edges when sigma = 0, as the authors do). With L the
+// weighted Laplacian of the hallucinated graph (n nodes) anchored at its first node,
+// U = S = n^(1/n) * exp(log det L / n) (L + epsilon I when the graph is disconnected).
+// LOST or a graph without edges: U = 0 for every candidate.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "acslam/utility_function.h"
+
+namespace acslam {
+
+struct WeightedEdge {
+  int a = 0, b = 0;  // node indices in [0, n)
+  double weight = 1.0;
+};
+
+// log det of the weighted Laplacian of a graph on n nodes with row and column `anchor`
+// removed; by the weighted matrix-tree theorem it is the log of the sum over spanning trees of
+// the product of their weights (log of the number of spanning trees with unit weights).
+// -infinity when the graph is disconnected (singular), unless epsilon > 0, in which case
+// epsilon * I is added to the anchored Laplacian first.
+double logDetAnchoredLaplacian(int n, const std::vector<WeightedEdge>& edges, double epsilon = 0.0, int anchor = 0);
+// S = n^(1/n) * exp(log_det / n).
+double normalizedSpanningTrees(int n, double log_det);
+// D-optimality of an edge's 6x6 information block as the authors compute it:
+// exp(sum log lambda / 6) over the eigenvalues lambda > 1e-8 (1 when none), non-finite entries
+// replaced by the largest finite magnitude.
+double edgeInformationDopt(const Eigen::Matrix<double, 6, 6>& information);
+
+class SpanningTreeUtility : public UtilityFunction {
+ public:
+  void score(const ExplorationContext& context, std::vector<GoalCandidate>& candidates) override;
+  // The hallucinated graph of one candidate (for tests): number of nodes and weighted edges.
+  struct Hallucinated {
+    int nodes = 0;
+    std::vector<WeightedEdge> edges;
+    int new_nodes = 0, covisibility_edges = 0;
+  };
+  Hallucinated hallucinate(const ExplorationContext& context, const GoalCandidate& candidate) const;
+
+ protected:
+  void onInitialize() override;
+
+ private:
+  std::string map_ = "local";
+  double node_spacing_ = 3.0, sigma_radius_ = 0.5, max_depth_ = 3.0, epsilon_ = 1e-3;
+  int min_covisible_ = 60, full_covisible_ = 160;
+};
+
+}  // namespace acslam
