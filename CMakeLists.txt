@@ -190,6 +190,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_frontier_node_ros acslam_ros acslam_core ${catkin_LIBRARIES})
   add_dependencies(test_frontier_node_ros frontier_node ${ACSLAM_PLUGIN_LIBS})
 
+  add_rostest_gtest(test_experiment_ros test/rostest/experiment_two_rooms.test test/rostest/test_experiment_node.cpp)
+  add_rostest(test/rostest/experiment_presets.test DEPENDENCIES test_experiment_ros)
+  target_compile_options(test_experiment_ros PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(test_experiment_ros ${catkin_LIBRARIES} yaml-cpp)
+  add_dependencies(test_experiment_ros experiment ${ACSLAM_PLUGIN_LIBS})
+
   add_rostest_gtest(test_sim_ode_ros test/rostest/sim_ode.test test/rostest/test_sim_ode_node.cpp)
   target_compile_options(test_sim_ode_ros PRIVATE ${ACSLAM_WARNINGS})
   target_link_libraries(test_sim_ode_ros ${catkin_LIBRARIES})

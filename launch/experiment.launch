@@ -8,12 +8,15 @@
   <arg name="duration" default="900"/>  <!-- s of simulated time -->
   <arg name="out" default="$(env PWD)/results/run"/>
   <arg name="visualize" default="false"/>  <!-- publish ~merged_map, ~ground_map, ~goals for rviz -->
-  <node pkg="acslam" type="experiment" name="experiment" output="screen" required="true">
+  <arg name="required" default="true"/>  <!-- roslaunch ends with the experiment (false in rostests) -->
+  <arg name="linger" default="false"/>    <!-- keep the node up after the end, to read ~summary -->
+  <node pkg="acslam" type="experiment" name="experiment" output="screen" required="$(arg required)">
     <param name="world" value="$(arg world)"/>
     <param name="method" value="$(arg method)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="duration" value="$(arg duration)"/>
     <param name="out" value="$(arg out)"/>
     <param name="visualize" value="$(arg visualize)"/>
+    <param name="linger" value="$(arg linger)"/>
   </node>
 </launch>

@@ -21,7 +21,11 @@ struct UsageError : acslam::Error {
 
 const char* kUsage =
     "usage: acslam_experiment --world W.yaml [--method NAME|FILE] [--seed N] [--duration S] [--out DIR] [--no-images]\n"
-    "  method: a preset of config/methods (ours, mexp, dcm) or a YAML file (default ours)\n";
+    "                         [--bench]\n"
+    "  method: a preset of config/methods (ours, mexp, dcm) or a YAML file (default ours)\n"
+    "  --bench: end with a line BENCH {json} (rtf, coverage, decision cycle per stage, peak RSS)\n";
+
+bool g_bench = false;
 
 double number(const std::string& flag, const std::string& v) {
   try {
@@ -38,6 +42,10 @@ acslam::ExperimentRequest parse(const std::vector<std::string>& a) {
   r.method = "ours";
   r.out = "results/run";
   for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] == "--bench") {
+      g_bench = true;
+      continue;
+    }
     if (a[i] == "--no-images") {
       r.images = false;
       continue;
@@ -75,6 +83,7 @@ int main(int argc, char** argv) {
     const auto s = acslam::runExperiment(rq, std::cerr);
     std::cout << "coverage " << s.coverage_pct << " % (ground robots " << s.coverage_ground_pct << " %), rtf " << s.rtf
               << ", summary: " << rq.out << "/summary.json" << std::endl;
+    if (g_bench) std::cout << "BENCH " << s.benchJson() << std::endl;
     return 0;
   } catch (const UsageError& e) {
     std::cerr << "acslam_experiment: error: " << e.what() << "\n" << kUsage;

@@ -94,8 +94,12 @@ Point2D apply(const Pose2D& T, const Point2D& p) {
   return {T.x + c * p.x - s * p.y, T.y + s * p.x + c * p.y};
 }
 
-// Percentage of the reachable free floor (ground truth) that `map` (common frame) knows free.
-double coverage(const GridMap& map, const GridMap& truth, const Pose2D& common_in_world, double free_area) {
+// Percentage of the reachable free floor (ground truth) that `map` (common frame) has explored:
+// its cell is known (free or occupied), as the authors count explored area (cells of value 0
+// or 100), but only over true free cells so that it cannot pass 100 %. With free_only, only
+// cells the map knows as free count (the map's agreement with the floor).
+double coverage(const GridMap& map, const GridMap& truth, const Pose2D& common_in_world, double free_area,
+                bool free_only = false) {
   if (map.empty() || free_area <= 0) return 0.0;
   const Pose2D world_in_common = relative(common_in_world, {0, 0, 0});
   long seen = 0;
@@ -105,12 +109,28 @@ double coverage(const GridMap& map, const GridMap& truth, const Pose2D& common_i
       Cell c;
       if (!map.worldToCell(apply(world_in_common, truth.cellCenter(x, y)), &c)) continue;
       const int8_t v = map.at(c);
-      seen += v >= 0 && v < 25;
+      seen += v >= 0 && (!free_only || v < 25);
     }
   return std::min(100.0, 100.0 * seen * truth.cellArea() / free_area);
 }
 
 }  // namespace
+
+static std::string stagesJson(const CycleTiming& t) {
+  std::ostringstream o;
+  o << std::setprecision(4) << "{\"maps\": " << t.maps << ", \"relocalization\": " << t.relocalization
+    << ", \"detect_filter\": " << t.detect_filter << ", \"server_filters\": " << t.server_filters
+    << ", \"planning_utility\": " << t.planning_utility << ", \"allocation\": " << t.allocation
+    << ", \"total\": " << t.total << ", \"total_when_assigning\": " << t.total_when_assigning << "}";
+  return o.str();
+}
+
+static std::string wallJson(const Summary& s) {
+  std::ostringstream o;
+  o << std::setprecision(5) << "{\"slam\": " << s.wall_slam_s << ", \"decisions\": " << s.wall_decisions_s
+    << ", \"other\": " << s.wall_other_s << "}";
+  return o.str();
+}
 
 const std::vector<std::string>& settingsSections() {
   static const std::vector<std::string> s = {"executor", "experiment"};
@@ -153,23 +173,44 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
   return s;
 }
 
+std::string Summary::benchJson() const {
+  std::ostringstream o;
+  o << std::setprecision(6) << "{\"world\": \"" << jsonEscape(world) << "\", \"method\": \"" << jsonEscape(method)
+    << "\", \"seed\": " << seed << ", \"duration_s\": " << duration_s << ", \"wall_s\": " << wall_s
+    << ", \"rtf\": " << rtf << ", \"coverage_pct\": " << coverage_pct << ", \"coverage_ground_pct\": " << coverage_ground_pct
+    << ", \"decision_cycle_ms\": " << stagesJson(decision_cycle_ms) << ", \"wall_breakdown_s\": " << wallJson(*this)
+    << ", \"peak_rss_mb\": " << peak_rss_mb << "}";
+  return o.str();
+}
+
 CycleTiming medianTiming(const std::vector<CycleTiming>& timings) {
   CycleTiming m;
-  if (timings.empty()) return m;
-  auto med = [&](double CycleTiming::*field) {
+  auto med = [&](double CycleTiming::*field, bool requests_only) {
     std::vector<double> v;
-    for (const auto& t : timings) v.push_back(t.*field);
+    for (const auto& t : timings)
+      if (!requests_only || t.requests > 0) v.push_back(t.*field);
+    if (v.empty()) return 0.0;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  m.maps = med(&CycleTiming::maps);
-  m.detect_filter = med(&CycleTiming::detect_filter);
-  m.server_filters = med(&CycleTiming::server_filters);
-  m.planning_utility = med(&CycleTiming::planning_utility);
-  m.allocation = med(&CycleTiming::allocation);
-  m.relocalization = med(&CycleTiming::relocalization);
-  m.total = med(&CycleTiming::total);
+  m.maps = med(&CycleTiming::maps, false);
+  m.detect_filter = med(&CycleTiming::detect_filter, false);
+  m.relocalization = med(&CycleTiming::relocalization, false);
+  // the server stages run only in cycles where a robot asks for a goal: their median is over those
+  m.server_filters = med(&CycleTiming::server_filters, true);
+  m.planning_utility = med(&CycleTiming::planning_utility, true);
+  m.allocation = med(&CycleTiming::allocation, true);
+  m.total = med(&CycleTiming::total, false);
   return m;
+}
+
+double medianRequestCycle(const std::vector<CycleTiming>& timings) {
+  std::vector<double> v;
+  for (const auto& t : timings)
+    if (t.requests > 0) v.push_back(t.total);
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
 }
 
 std::string Summary::toJson() const {
@@ -178,12 +219,14 @@ std::string Summary::toJson() const {
   o << "{\n  \"world\": \"" << jsonEscape(world) << "\",\n  \"method\": \"" << jsonEscape(method) << "\",\n  \"seed\": " << seed
     << ",\n  \"duration_s\": " << duration_s << ",\n  \"wall_s\": " << wall_s << ",\n  \"rtf\": " << rtf
     << ",\n  \"coverage_pct\": " << coverage_pct << ",\n  \"coverage_ground_pct\": " << coverage_ground_pct
+    << ",\n  \"coverage_free_pct\": " << coverage_free_pct
     << ",\n  \"free_area_m2\": " << free_area_m2 << ",\n  \"iou_area_m2\": " << iou_area_m2
     << ",\n  \"iou_intersection_m2\": " << iou_intersection_m2 << ",\n  \"iou_union_m2\": " << iou_union_m2
     << ",\n  \"frontiers_detected_total\": " << frontiers_detected_total
     << ",\n  \"frontiers_after_filter_total\": " << frontiers_after_filter_total
     << ",\n  \"frontiers_after_server_total\": " << frontiers_after_server_total
-    << ",\n  \"decision_cycles\": " << decision_cycles << ",\n  \"decision_cycle_ms_median\": " << decision_cycle_ms_median;
+    << ",\n  \"decision_cycles\": " << decision_cycles << ",\n  \"decision_cycle_ms_median\": " << decision_cycle_ms_median
+    << ",\n  \"decision_cycle_ms\": " << stagesJson(decision_cycle_ms) << ",\n  \"wall_breakdown_s\": " << wallJson(*this);
   auto perAgent = [&](const char* key, auto get) {
     o << ",\n  \"" << key << "\": {";
     bool first = true;
@@ -250,11 +293,14 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   std::vector<long> frames(n, 0);
   std::vector<std::vector<Point2D>> est_track(n);
   const int slam_every = std::max(1, static_cast<int>(std::lround(10.0 / st.slam_rate)));
+  double wall_slam = 0, wall_decisions = 0;
   simulator.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
     if (frames[i]++ % slam_every != 0) return;
     const auto& r = simulator.robot(i);
     const Pose2D odom = simulator.odometry(i);
+    const auto ts = Clock::now();
     slam[i]->process(f.intensity, f.depth, f.stamp, &odom);
+    wall_slam += std::chrono::duration<double>(Clock::now() - ts).count();
     const auto s = simulator.truth(i);  // metrics only
     const Pose2D truth = relative(r.pose, {s.x, s.y, s.yaw});
     const Pose2D e = slam[i]->basePose();
@@ -311,8 +357,11 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   for (long k = 0; k <= steps; ++k) {
     const double t = simulator.time();
     if (k % decide_every == 0) {
+      const auto td = Clock::now();
       for (auto& s : slam) s->updateGrid();
-      if (executor.maybeDecide(t, inputs()) && opt.on_cycle) opt.on_cycle(t, executor);
+      const bool decided = executor.maybeDecide(t, inputs());
+      wall_decisions += std::chrono::duration<double>(Clock::now() - td).count();
+      if (decided && opt.on_cycle) opt.on_cycle(t, executor);
     }
     if (k % control_every == 0) {
       const auto in = inputs();
@@ -378,6 +427,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   sm.free_area_m2 = world->free_area_m2;
   sm.coverage_pct = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2);
   sm.coverage_ground_pct = coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2);
+  sm.coverage_free_pct = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2, true);
   sm.iou_area_m2 = executor.iou().overlap_m2;
   sm.iou_intersection_m2 = executor.iou().intersection_m2;
   sm.iou_union_m2 = executor.iou().union_m2;
@@ -385,7 +435,12 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   sm.frontiers_after_filter_total = executor.frontiersAfterFilters();
   sm.frontiers_after_server_total = executor.frontiersAfterServer();
   sm.decision_cycles = executor.cycles();
-  sm.decision_cycle_ms_median = medianTiming(executor.timings()).total;
+  sm.decision_cycle_ms = medianTiming(executor.timings());
+  sm.decision_cycle_ms.total_when_assigning = medianRequestCycle(executor.timings());
+  sm.decision_cycle_ms_median = sm.decision_cycle_ms.total;
+  sm.wall_slam_s = wall_slam;
+  sm.wall_decisions_s = wall_decisions;
+  sm.wall_other_s = std::max(0.0, sm.wall_s - wall_slam - wall_decisions);
   if (!executor.teamMap().empty()) {
     const MapQuality q = compareMaps(executor.teamMap(), world->ground_truth, r0);
     sm.mse = q.mse, sm.ssim = q.ssim, sm.ncc = q.ncc, sm.cs = q.cs;

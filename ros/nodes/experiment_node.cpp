@@ -4,24 +4,51 @@
 // after every decision cycle, the merged map (~merged_map, nav_msgs/OccupancyGrid, frame
 // "map" = robot_0's start), the ground robots' map (~ground_map) and the robots' goals
 // (~goals, geometry_msgs/PoseArray). The run is lockstep and faster than real time; ROS time
-// is not used. Exit code 0 on success, 2 for bad input, 1 otherwise; roslaunch ends with it
-// (required="true").
+// is not used. At the end it publishes ~summary (std_msgs/String, latched): the summary.json
+// text, or {"error": "..."} on failure. Exit code 0 on success, 2 for bad input, 1 otherwise;
+// roslaunch ends with it (required="true"). With ~linger it keeps running after the end until
+// shut down, so that a rostest can read ~summary.
 #include <iostream>
 
 #include <geometry_msgs/PoseArray.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <std_msgs/String.h>
 #include <opencv2/core.hpp>
 #include <ros/ros.h>
 
 #include "acslam/errors.h"
+#include "acslam/report.h"
 #include "acslam/ros/conversions.h"
 #include "acslam/ros/experiment_launcher.h"
 #include "acslam/sim/world.h"
 
+namespace {
+int run(ros::NodeHandle& pnh, ros::Publisher& summary);
+}
+
 int main(int argc, char** argv) {
   ros::init(argc, argv, "experiment");
-  cv::setNumThreads(0);
   ros::NodeHandle pnh("~");
+  ros::Publisher summary = pnh.advertise<std_msgs::String>("summary", 1, true);
+  const int code = run(pnh, summary);
+  bool linger = false;
+  pnh.param("linger", linger, false);
+  if (linger) {
+    std::cerr << "experiment: finished (exit code " << code << "); lingering until shutdown (~linger)" << std::endl;
+    ros::spin();
+  }
+  return code;
+}
+
+namespace {
+void publishError(ros::Publisher& summary, const std::string& what) {
+  std_msgs::String m;
+  m.data = "{\"error\": \"" + acslam::jsonEscape(what) + "\"}";
+  summary.publish(m);
+}
+
+int run(ros::NodeHandle& pnh, ros::Publisher& summary) {
+  cv::setNumThreads(0);
   acslam::ExperimentRequest rq;
   int seed = 1;
   bool visualize = false;
@@ -31,8 +58,9 @@ int main(int argc, char** argv) {
   pnh.param("duration", rq.duration, 900.0);
   pnh.param<std::string>("out", rq.out, "results/run");
   pnh.param("visualize", visualize, false);
-  auto fail = [](const std::string& key, const std::string& msg) {
+  auto fail = [&](const std::string& key, const std::string& msg) {
     std::cerr << "experiment: error: ~" << key << ": " << msg << std::endl;
+    publishError(summary, "~" + key + ": " + msg);
     return 2;
   };
   if (rq.world.empty()) return fail("world", "is required (a world YAML)");
@@ -67,18 +95,26 @@ int main(int argc, char** argv) {
     const auto s = acslam::runExperiment(rq, std::cerr);
     std::cout << "coverage " << s.coverage_pct << " % (ground robots " << s.coverage_ground_pct << " %), rtf " << s.rtf
               << ", summary: " << rq.out << "/summary.json" << std::endl;
+    std_msgs::String m;
+    m.data = s.toJson();
+    summary.publish(m);
     return 0;
   } catch (const acslam::ConfigError& e) {
     std::cerr << "experiment: error: " << e.what() << std::endl;
+    publishError(summary, e.what());
     return 2;
   } catch (const acslam::WorldError& e) {
     std::cerr << "experiment: error: " << e.what() << std::endl;
+    publishError(summary, e.what());
     return 2;
   } catch (const acslam::MapError& e) {
     std::cerr << "experiment: error: " << e.what() << std::endl;
+    publishError(summary, e.what());
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "experiment: error: " << e.what() << std::endl;
+    publishError(summary, e.what());
     return 1;
   }
 }
+}  // namespace

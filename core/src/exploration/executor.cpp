@@ -218,6 +218,7 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
   std::vector<std::size_t> requesters;
   for (std::size_t i : ground)
     if (records_[i].mode == RobotMode::Idle) requesters.push_back(i);
+  tm.requests = static_cast<int>(requesters.size());
   if (!requesters.empty()) {
     Frontiers all;
     if (params_.share_frontiers)

@@ -94,6 +94,8 @@ struct RobotRecord {
 // Wall time of the last decision cycle, per stage (ms).
 struct CycleTiming {
   double maps = 0, detect_filter = 0, server_filters = 0, planning_utility = 0, allocation = 0, relocalization = 0, total = 0;
+  int requests = 0;  // robots that asked for a goal (the server stages run only then)
+  double total_when_assigning = 0;  // for summaries: the total of cycles with requests
 };
 
 class Executor {

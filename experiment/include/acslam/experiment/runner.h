@@ -60,22 +60,33 @@ struct Summary {
   std::string world, method;
   uint64_t seed = 1;
   double duration_s = 0, wall_s = 0, rtf = 0;
-  double coverage_pct = 0, coverage_ground_pct = 0, free_area_m2 = 0;
+  // explored (known) share of the true free floor: all agents, ground robots only; and the
+  // share the all-agent map knows as free
+  double coverage_pct = 0, coverage_ground_pct = 0, coverage_free_pct = 0, free_area_m2 = 0;
   double iou_area_m2 = 0, iou_intersection_m2 = 0, iou_union_m2 = 0;
   long frontiers_detected_total = 0, frontiers_after_filter_total = 0, frontiers_after_server_total = 0;
   long decision_cycles = 0;
   double decision_cycle_ms_median = 0;
+  CycleTiming decision_cycle_ms;  // median per stage
+  // where the wall time went (s): SLAM (tracking and mapping of every agent), the decision
+  // cycles, and the rest (simulation, rendering, control, metrics)
+  double wall_slam_s = 0, wall_decisions_s = 0, wall_other_s = 0;
   double mse = 0, ssim = 0, ncc = 0, cs = 0;
   double peak_rss_mb = 0;
   std::vector<AgentSummary> agents;
   std::string toJson() const;
+  // The benchmark line's JSON: rtf, coverage, decision cycle per stage, peak RSS, wall split.
+  std::string benchJson() const;
 };
 
 // Runs the experiment; progress lines go to `progress`. Throws acslam::Error subclasses.
 Summary run(const Options& options, const Settings& settings, const ExecutorPlugins& plugins, std::ostream& progress);
 
-// Median per stage over the cycles (ms).
+// Median per stage over the cycles (ms); the server stages (server filters, planning and
+// utilities, allocation) over the cycles in which a robot asked for a goal.
 CycleTiming medianTiming(const std::vector<CycleTiming>& timings);
+// Median total of the cycles in which a robot asked for a goal (ms).
+double medianRequestCycle(const std::vector<CycleTiming>& timings);
 
 }  // namespace experiment
 }  // namespace acslam
