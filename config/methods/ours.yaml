@@ -5,7 +5,7 @@
 frontier_detectors: [opencv]           # OpenCV/Canny on the merged map of the ground robots
 frontier_filters: [iou]                # algorithm 2 against the IoU map's frontiers
 server_filters: [blacklist, merge_points]
-utility_functions: [path_entropy]
+utility_functions: [spanning_tree, path_entropy]   # U = S + eta (1 - H-bar) + exp(-d)
 goal_allocators: [choose_goals]
 relocalization_policies: [saved_goal]
 path_planners: [ompl]
@@ -27,9 +27,12 @@ merge_points:
   min_pts: 0                           # MIN_PTS
   rad: 1.0                             # RAD
   per_unk: 60                          # PER_UNK
+spanning_tree:
+  plugin: acslam::SpanningTreeUtility  # S of explORB-SLAM, which the paper extends
+  map: merged
 path_entropy:
   plugin: acslam::PathEntropyUtility
-  along: path
+  along: path                          # eta = 10^k from S (eta_mode: auto)
 choose_goals:
   plugin: acslam::RewardMatrixAllocator
   dist_thresh: 1.0                     # DIST_THRESH of choose goals

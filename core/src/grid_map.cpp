@@ -9,7 +9,7 @@
 namespace acslam {
 
 GridMap::GridMap(int width, int height, double resolution, Pose2D origin, int8_t fill)
-    : width_(width), height_(height), resolution_(resolution), origin_(origin) {
+    : width_(width), height_(height), resolution_(resolution), origin_(origin), cos_(std::cos(origin.yaw)), sin_(std::sin(origin.yaw)) {
   if (width < 0 || height < 0) {
     std::ostringstream os;
     os << "grid size " << width << " x " << height << " is negative";
@@ -26,15 +26,13 @@ GridMap::GridMap(int width, int height, double resolution, Pose2D origin, int8_t
 Point2D GridMap::cellCenter(int x, int y) const {
   const double lx = (x + 0.5) * resolution_;
   const double ly = (y + 0.5) * resolution_;
-  const double c = std::cos(origin_.yaw), s = std::sin(origin_.yaw);
-  return {origin_.x + c * lx - s * ly, origin_.y + s * lx + c * ly};
+  return {origin_.x + cos_ * lx - sin_ * ly, origin_.y + sin_ * lx + cos_ * ly};
 }
 
 Cell GridMap::worldToCellUnchecked(const Point2D& p) const {
   const double dx = p.x - origin_.x, dy = p.y - origin_.y;
-  const double c = std::cos(origin_.yaw), s = std::sin(origin_.yaw);
-  const double lx = c * dx + s * dy;
-  const double ly = -s * dx + c * dy;
+  const double lx = cos_ * dx + sin_ * dy;
+  const double ly = -sin_ * dx + cos_ * dy;
   return {static_cast<int>(std::floor(lx / resolution_)), static_cast<int>(std::floor(ly / resolution_))};
 }
 

@@ -58,6 +58,7 @@ class GridMap {
   int height_ = 0;
   double resolution_ = 0.05;
   Pose2D origin_;
+  double cos_ = 1.0, sin_ = 0.0;  // of origin_.yaw (the origin is fixed at construction)
   std::vector<int8_t> data_;
 };
 

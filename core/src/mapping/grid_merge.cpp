@@ -51,23 +51,46 @@ GridMap mergeGrids(const std::vector<GridInFrame>& grids, double resolution, int
   const int w = static_cast<int>(std::ceil((x1 - x0) / res - 1e-9));
   const int h = static_cast<int>(std::ceil((y1 - y0) / res - 1e-9));
   GridMap out(w, h, res, {x0, y0, 0.0}, GridMap::kUnknown);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const Point2D p = out.cellCenter(x, y);
-      bool free = false, occ = false;
-      for (const auto& g : grids) {
-        if (!g.map || g.map->empty()) continue;
-        // target -> grid frame
-        const double c = std::cos(g.pose.yaw), s = std::sin(g.pose.yaw);
-        const double dx = p.x - g.pose.x, dy = p.y - g.pose.y;
-        Cell cell;
-        if (!g.map->worldToCell({c * dx + s * dy, -s * dx + c * dy}, &cell)) continue;
-        const int k = classify(g.map->at(cell), occupied_from);
-        occ |= k == 1;
-        free |= k == 0;
+  // Per grid, the affine map from a target point to that grid's continuous cell coordinates
+  // (target -> grid frame by the pose, then into the grid by its origin), so that a row is
+  // walked by adding a constant step instead of a transform per cell.
+  struct Affine {
+    const GridMap* map;
+    double ax, bx, cx, ay, by, cy;  // u = ax * X + bx * Y + cx, v = ay * X + by * Y + cy
+  };
+  std::vector<Affine> aff;
+  for (const auto& g : grids) {
+    if (!g.map || g.map->empty()) continue;
+    const double c = std::cos(g.pose.yaw), s = std::sin(g.pose.yaw);
+    const Pose2D& o = g.map->origin();
+    const double oc = std::cos(o.yaw), os = std::sin(o.yaw), r = 1.0 / g.map->resolution();
+    // grid frame: gx = c (X - px) + s (Y - py), gy = -s (X - px) + c (Y - py)
+    // cell: u = (oc (gx - ox) + os (gy - oy)) / res, v = (-os (gx - ox) + oc (gy - oy)) / res
+    const double gxX = c, gxY = s, gx0 = -c * g.pose.x - s * g.pose.y - o.x;
+    const double gyX = -s, gyY = c, gy0 = s * g.pose.x - c * g.pose.y - o.y;
+    aff.push_back({g.map, r * (oc * gxX + os * gyX), r * (oc * gxY + os * gyY), r * (oc * gx0 + os * gy0),
+                   r * (-os * gxX + oc * gyX), r * (-os * gxY + oc * gyY), r * (-os * gx0 + oc * gy0)});
+  }
+  std::vector<int8_t>& data = out.data();
+  for (int y = 0; y < h; ++y) {
+    const double Y = y0 + (y + 0.5) * res;
+    for (const Affine& a : aff) {
+      const GridMap& m = *a.map;
+      const int mw = m.width(), mh = m.height();
+      const std::vector<int8_t>& md = m.data();
+      double u = a.ax * (x0 + 0.5 * res) + a.bx * Y + a.cx, v = a.ay * (x0 + 0.5 * res) + a.by * Y + a.cy;
+      const double du = a.ax * res, dv = a.ay * res;
+      int8_t* row = &data[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
+      for (int x = 0; x < w; ++x, u += du, v += dv) {
+        const int cu = static_cast<int>(std::floor(u)), cv = static_cast<int>(std::floor(v));
+        if (cu < 0 || cv < 0 || cu >= mw || cv >= mh) continue;
+        const int k = classify(md[static_cast<std::size_t>(cv) * static_cast<std::size_t>(mw) + static_cast<std::size_t>(cu)], occupied_from);
+        // occupied wins over free, free over unknown
+        if (k == 1) row[x] = GridMap::kOccupied;
+        else if (k == 0 && row[x] != GridMap::kOccupied) row[x] = GridMap::kFree;
       }
-      out.set(x, y, occ ? GridMap::kOccupied : (free ? GridMap::kFree : GridMap::kUnknown));
     }
+  }
   return out;
 }
 
