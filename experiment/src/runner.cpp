@@ -256,6 +256,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   auto world = sim::openWorld(opt.world);
   for (auto& r : world->spec.robots) {
     r.camera.depth_noise = 0.0012;
+    r.camera.rate_hz = st.slam_rate;  // render only the frames the SLAM uses
     if (r.type == AgentType::Uav) r.camera.max_range = 8.0;  // from 5 m the floor is beyond 5 m
   }
   sim::Simulator simulator(*world, {0.01, opt.seed});
@@ -292,10 +293,9 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   std::vector<std::vector<double>> ate_err(n);
   std::vector<long> frames(n, 0);
   std::vector<std::vector<Point2D>> est_track(n);
-  const int slam_every = std::max(1, static_cast<int>(std::lround(10.0 / st.slam_rate)));
   double wall_slam = 0, wall_decisions = 0;
   simulator.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
-    if (frames[i]++ % slam_every != 0) return;
+    ++frames[i];
     const auto& r = simulator.robot(i);
     const Pose2D odom = simulator.odometry(i);
     const auto ts = Clock::now();
