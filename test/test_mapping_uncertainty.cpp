@@ -1,6 +1,9 @@
 // Map merging, the IoU map (one test per cell rule of the paper's algorithm 1, the overlap
 // rectangle, N robots) and edge D-optimality on hand-computed matrices.
 #include <cmath>
+#include <random>
+
+#include <octomap/OcTree.h>
 
 #include "acslam/mapping/grid_merge.h"
 #include "acslam/mapping/octo_mapper.h"
@@ -232,6 +235,55 @@ TEST(OctoMapper, IncrementalUpdatesAndGrowth) {
   m.clear();
   EXPECT_EQ(m.leafCount(), 0u);
   EXPECT_TRUE(m.grid().empty());
+}
+
+// OctoMapper inserts scans itself (and batches write each voxel once); the tree must be the one
+// octomap's insertPointCloud(discretize = true) builds from the same scans, incremental or batch.
+TEST(OctoMapper, SameTreeAsOctomapInsertPointCloud) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::pair<std::vector<Eigen::Vector3d>, Eigen::Vector3d>> scans;
+  for (int s = 0; s < 40; ++s) {
+    const Eigen::Vector3d origin(0.1 * s, 0.05 * s, 0.3);
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < 200; ++i) {
+      // a wall at x = 3 (some beyond max_range) and floor points, overlapping between scans
+      if (i % 2) pts.emplace_back(3.0 + 0.01 * u(rng), 2.0 * u(rng), 0.4 + 0.4 * u(rng));
+      else pts.emplace_back(origin.x() + 2.5 * u(rng), origin.y() + 2.5 * u(rng), 0.0);
+    }
+    pts.emplace_back(origin + Eigen::Vector3d(7.0, 0.0, 0.0));  // beyond max_range: free ray only
+    scans.emplace_back(pts, origin);
+  }
+  OctoMapperParams params;
+  params.max_range = 4.0;
+  octomap::OcTree ref(params.resolution);
+  OctoMapper incremental(params), batch(params);
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    octomap::Pointcloud cloud;
+    for (const auto& p : scans[s].first)
+      cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    const auto& o = scans[s].second;
+    ref.insertPointCloud(cloud, octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z())),
+                         params.max_range, false, true);
+    incremental.insert(scans[s].first, o);
+    batch.insert(scans[s].first, o, /*lazy=*/s >= 10);  // a batch on top of a non-empty tree
+  }
+  batch.finishBatch();
+  std::size_t leaves = 0;
+  for (auto it = ref.begin_leafs(); it != ref.end_leafs(); ++it, ++leaves) {
+    const octomap::point3d c = it.getCoordinate();
+    for (const OctoMapper* m : {&incremental, &batch}) {
+      const octomap::OcTreeNode* n = m->tree().search(c);
+      ASSERT_NE(n, nullptr) << c;
+      EXPECT_FLOAT_EQ(n->getLogOdds(), it->getLogOdds()) << c;
+    }
+  }
+  EXPECT_GT(leaves, 1000u);
+  // and nothing more: the incremental tree has the same leaves; the batch one covers no other
+  // volume (it may hold unpruned leaves where the reference pruned)
+  EXPECT_EQ(incremental.tree().getNumLeafNodes(), ref.getNumLeafNodes());
+  for (auto it = batch.tree().begin_leafs(); it != batch.tree().end_leafs(); ++it)
+    EXPECT_NE(ref.search(it.getCoordinate()), nullptr) << it.getCoordinate();
 }
 
 TEST(MapQuality, HandComputedImages) {

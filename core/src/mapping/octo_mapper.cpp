@@ -2,33 +2,207 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <set>
+#include <utility>
 
 #include <octomap/OcTree.h>
 
 namespace acslam {
+namespace {
+
+// An octomap key packed into 64 bits; bit 63 keeps every packed key non-zero (0 = empty slot).
+uint64_t pack(const octomap::OcTreeKey& k) {
+  return (uint64_t{1} << 63) | uint64_t{k[0]} | (uint64_t{k[1]} << 16) | (uint64_t{k[2]} << 32);
+}
+octomap::OcTreeKey unpack(uint64_t p) {
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(p & 0xffff), static_cast<octomap::key_type>((p >> 16) & 0xffff),
+                            static_cast<octomap::key_type>((p >> 32) & 0xffff));
+}
+
+// Open addressing with linear probing over packed keys, at most half full. octomap's KeySet
+// (a node-based hash set) allocates per voxel, which made malloc the top of the profile.
+template <class V>
+class KeyTable {
+ public:
+  // The value of `key`, value-initialised (and *inserted = true) if the key is new.
+  V& findOrInsert(uint64_t key, bool* inserted) {
+    if (2 * (size_ + 1) > keys_.size()) grow();
+    std::size_t i = slot(key);
+    while (keys_[i] != 0 && keys_[i] != key) i = (i + 1) & (keys_.size() - 1);
+    *inserted = keys_[i] == 0;
+    if (*inserted) {
+      keys_[i] = key;
+      values_[i] = V{};
+      ++size_;
+    }
+    return values_[i];
+  }
+  void clear() {
+    std::fill(keys_.begin(), keys_.end(), 0);
+    size_ = 0;
+  }
+  void release() {
+    keys_ = {};
+    values_ = {};
+    size_ = 0;
+  }
+  std::size_t size() const { return size_; }
+  template <class F>
+  void forEach(F&& f) const {
+    for (std::size_t i = 0; i < keys_.size(); ++i)
+      if (keys_[i] != 0) f(keys_[i], values_[i]);
+  }
+
+ private:
+  std::size_t slot(uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_));
+  }
+  void grow() {
+    std::vector<uint64_t> keys(std::max<std::size_t>(1024, 2 * keys_.size()), 0);
+    std::vector<V> values(keys.size());
+    std::swap(keys, keys_);
+    std::swap(values, values_);
+    bits_ = 0;
+    while ((std::size_t{1} << bits_) < keys_.size()) ++bits_;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (keys[i] == 0) continue;
+      std::size_t j = slot(keys[i]);
+      while (keys_[j] != 0) j = (j + 1) & (keys_.size() - 1);
+      keys_[j] = keys[i];
+      values_[j] = values[i];
+    }
+  }
+
+  std::vector<uint64_t> keys_;
+  std::vector<V> values_;
+  std::size_t size_ = 0;
+  int bits_ = 0;
+};
+
+// A voxel of a batch: its log-odds so far, and what the tree held before the batch (NaN: no
+// node). 8 bytes: a rebuild's table holds every voxel of the map.
+struct BatchVoxel {
+  float log_odds = 0.0f;
+  float before = std::numeric_limits<float>::quiet_NaN();
+};
+
+}  // namespace
+
+struct OctoMapper::Scratch {
+  KeyTable<uint8_t> scan;  // this scan's voxels: kEndpoint (endpoint seen), kUpdated (in free/occupied)
+  static constexpr uint8_t kEndpoint = 1, kUpdated = 2;
+  octomap::Pointcloud discrete;
+  octomap::KeyRay ray;
+  std::vector<octomap::OcTreeKey> free, occupied, ends;
+  KeyTable<BatchVoxel> batch;
+};
 
 OctoMapper::OctoMapper(const OctoMapperParams& params)
-    : params_(params), tree_(std::make_unique<octomap::OcTree>(params.resolution)) {
+    : params_(params), tree_(std::make_unique<octomap::OcTree>(params.resolution)), scratch_(std::make_unique<Scratch>()) {
   tree_->enableChangeDetection(true);
 }
 
 OctoMapper::~OctoMapper() = default;
 
-void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin, bool lazy) {
-  octomap::Pointcloud cloud;
-  cloud.reserve(points.size());
-  for (const auto& p : points)
-    if (p.allFinite()) cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-  if (cloud.size() == 0) return;
-  for (const auto& p : cloud) max_z_ = std::max(max_z_, static_cast<double>(p.z()));
-  max_z_ = std::max(max_z_, origin.z());
-  tree_->insertPointCloud(cloud, octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                                                  static_cast<float>(origin.z())),
-                          params_.max_range, lazy, /*discretize=*/true);
+void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin_d) {
+  Scratch& s = *scratch_;
+  s.scan.clear();
+  s.free.clear();
+  s.occupied.clear();
+  s.ends.clear();
+  s.discrete.clear();
+  bool inserted = false;
+  // computeDiscreteUpdate: one ray per endpoint voxel, cast to the voxel's centre
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    const octomap::OcTreeKey k =
+        tree_->coordToKey(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    uint8_t& flags = s.scan.findOrInsert(pack(k), &inserted);
+    if (flags & Scratch::kEndpoint) continue;
+    flags |= Scratch::kEndpoint;
+    s.discrete.push_back(tree_->keyToCoord(k));
+  }
+  // computeUpdate: the rays' voxels are free, in-range endpoints occupied, and occupied wins
+  const octomap::point3d origin(static_cast<float>(origin_d.x()), static_cast<float>(origin_d.y()),
+                                static_cast<float>(origin_d.z()));
+  const double maxrange = params_.max_range;
+  for (const octomap::point3d& p : s.discrete) {
+    if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
+      if (tree_->computeRayKeys(origin, p, s.ray)) s.ends.insert(s.ends.end(), s.ray.begin(), s.ray.end());
+      octomap::OcTreeKey key;
+      if (tree_->coordToKeyChecked(p, key)) {
+        uint8_t& flags = s.scan.findOrInsert(pack(key), &inserted);
+        if (!(flags & Scratch::kUpdated)) {
+          flags |= Scratch::kUpdated;
+          s.occupied.push_back(key);
+        }
+      }
+    } else {
+      const octomap::point3d direction = (p - origin).normalized();
+      const octomap::point3d new_end = origin + direction * static_cast<float>(maxrange);
+      if (tree_->computeRayKeys(origin, new_end, s.ray)) s.ends.insert(s.ends.end(), s.ray.begin(), s.ray.end());
+    }
+  }
+  // s.ends holds the free candidates of all rays; the occupied voxels are already marked
+  for (const auto& key : s.ends) {
+    uint8_t& flags = s.scan.findOrInsert(pack(key), &inserted);
+    if (flags & Scratch::kUpdated) continue;
+    flags |= Scratch::kUpdated;
+    s.free.push_back(key);
+  }
 }
 
-void OctoMapper::finishBatch() { tree_->updateInnerOccupancy(); }
+void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin, bool lazy) {
+  bool any = false;
+  for (const auto& p : points)
+    if (p.allFinite()) {
+      max_z_ = std::max(max_z_, static_cast<double>(static_cast<float>(p.z())));
+      any = true;
+    }
+  if (!any) return;
+  max_z_ = std::max(max_z_, origin.z());
+  computeUpdate(points, origin);
+  Scratch& s = *scratch_;
+  if (!lazy) {
+    for (const auto& k : s.free) tree_->updateNode(k, false, false);
+    for (const auto& k : s.occupied) tree_->updateNode(k, true, false);
+    return;
+  }
+  // OccupancyOcTreeBase::updateNodeLogOdds on the batch's copy of each voxel (a voxel gets at
+  // most one update per scan, so the order of voxels within a scan does not matter)
+  const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
+  const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
+  auto update = [&](const octomap::OcTreeKey& k, float delta) {
+    bool inserted = false;
+    BatchVoxel& v = s.batch.findOrInsert(pack(k), &inserted);
+    if (inserted) {
+      if (const octomap::OcTreeNode* n = tree_->search(k)) v.before = v.log_odds = n->getLogOdds();
+    }
+    v.log_odds += delta;
+    if (v.log_odds < lo) v.log_odds = lo;
+    else if (v.log_odds > hi) v.log_odds = hi;
+  };
+  for (const auto& k : s.free) update(k, miss);
+  for (const auto& k : s.occupied) update(k, hit);
+}
+
+void OctoMapper::finishBatch() {
+  Scratch& s = *scratch_;
+  if (s.batch.size() > 0) {
+    std::vector<std::pair<uint64_t, float>> voxels;
+    voxels.reserve(s.batch.size());
+    s.batch.forEach([&](uint64_t k, const BatchVoxel& v) {
+      if (v.log_odds != v.before) voxels.emplace_back(k, v.log_odds);  // NaN != anything
+    });
+    s.batch.release();  // a rebuild's table is large; the next batch is a rebuild again
+    // sorted keys visit the tree in order (fewer cache misses than the table's hash order)
+    std::sort(voxels.begin(), voxels.end());
+    for (const auto& [k, v] : voxels) tree_->setNodeValue(unpack(k), v, /*lazy_eval=*/true);
+  }
+  tree_->updateInnerOccupancy();
+}
 
 int8_t OctoMapper::columnValue(double x, double y, double z_top) const {
   bool free = false;
@@ -95,6 +269,7 @@ std::size_t OctoMapper::leafCount() const { return tree_->getNumLeafNodes(); }
 
 void OctoMapper::clear() {
   max_z_ = -1e300;
+  scratch_->batch.release();
   tree_->clear();
   tree_->resetChangeDetection();
   grid_ = GridMap();

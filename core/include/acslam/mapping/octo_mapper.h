@@ -6,6 +6,10 @@
 // obstacles, yet the rays to them clear the band (how a ground robot sees free floor), and a
 // UAV with band [1, inf) ignores furniture below 1 m. The grid is kept incrementally: only the
 // columns OctoMap reports as changed are recomputed, and it grows as the map does.
+// Insertion follows octomap's insertPointCloud(discretize = true) exactly (the same voxels get
+// the same updates, so the map is the same) but without its per-scan hash sets; a batch (a
+// rebuild) accumulates the log-odds of every voxel in a flat table and writes each voxel to the
+// tree once, instead of descending the tree once per voxel per scan.
 #pragma once
 
 #include <memory>
@@ -37,23 +41,29 @@ class OctoMapper {
   OctoMapper& operator=(const OctoMapper&) = delete;
 
   // Points in the world frame observed from `origin` (the camera centre). With lazy = true the
-  // inner nodes are not updated (faster for a batch); call finishBatch() after the batch.
+  // scan joins a batch, written to the tree (and so visible to the grid) by finishBatch().
   void insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin, bool lazy = false);
   void finishBatch();
   // Recomputes the grid columns changed since the last call; returns how many.
   std::size_t updateGrid();
   const GridMap& grid() const { return grid_; }
   std::size_t leafCount() const;
+  const octomap::OcTree& tree() const { return *tree_; }
   // Forgets everything (used to rebuild the map after a loop closure moved the keyframes).
   void clear();
   const OctoMapperParams& params() const { return params_; }
 
  private:
+  struct Scratch;
+  // The voxels one scan updates, as octomap's computeDiscreteUpdate finds them: into
+  // scratch_->free / scratch_->occupied, disjoint, each voxel once.
+  void computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin);
   void ensureCovers(double x, double y);
   int8_t columnValue(double x, double y, double z_top) const;
 
   OctoMapperParams params_;
   std::unique_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<Scratch> scratch_;
   GridMap grid_;
   double max_z_ = -1e300;
 };
