@@ -91,6 +91,11 @@ double PoseGraph::optimize(int iterations) {
   if (nodes_.size() < 2 || edges_.empty()) return chi2();
   double lambda = 1e-4;
   double current = chi2();
+  // The sparsity pattern depends only on the edges (and every free node has its diagonal
+  // block), so the fill-reducing ordering and symbolic factorisation are computed once per
+  // call instead of once per LM step: the same factors, a fraction of the cost on large graphs.
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  bool analyzed = false;
   for (int it = 0; it < iterations; ++it) {
     Eigen::SparseMatrix<double> H;
     Eigen::VectorXd b;
@@ -99,7 +104,11 @@ double PoseGraph::optimize(int iterations) {
     for (int tries = 0; tries < 8 && !improved; ++tries) {
       Eigen::SparseMatrix<double> A = H;
       for (int k = 0; k < A.rows(); ++k) A.coeffRef(k, k) += lambda * (1.0 + H.coeff(k, k));
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+      if (!analyzed) {
+        solver.analyzePattern(A);
+        analyzed = true;
+      }
+      solver.factorize(A);
       if (solver.info() != Eigen::Success) {
         lambda *= 10;
         continue;
