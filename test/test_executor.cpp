@@ -187,6 +187,49 @@ TEST(Executor, AStuckRobotBlacklistsItsGoalAndMovesOn) {
       EXPECT_GT(distance(r.goals_issued[a], r.goals_issued[b]), 0.01);
 }
 
+// The sparse ORB map misses textureless walls and has speckle in open floor: the laser layer
+// marks what the scan hits and frees what it sees through, in the map the robot plans on only.
+TEST(Executor, TheLaserLayerMarksWallsTheMapMissesAndClearsSpeckle) {
+  GridMap known(100, 50, 0.1, {0, 0, 0}, 0);  // all free: the wall at x = 3 m is not in it
+  for (int y = 24; y <= 25; ++y)
+    for (int x = 15; x <= 16; ++x) known.set(x, y, 100);  // speckle 0.5 m ahead of the robot
+  Ours ours;
+  Executor ex(team(1), ours.plugins());
+  AgentInput in;
+  in.pose = {1.0, 2.5, 0.0};
+  in.state = SlamState::Ok;
+  in.grid = &known;
+  in.scan.angle_min = -M_PI;
+  in.scan.angle_increment = M_PI / 180.0;
+  in.scan.range_max = 6.0;
+  for (int k = 0; k < 360; ++k) {
+    const double c = std::cos(in.scan.angle_min + k * in.scan.angle_increment);
+    const double r = c > 1e-6 ? 2.0 / c : INFINITY;  // the wall at x = 3 m
+    in.scan.ranges.push_back(r <= in.scan.range_max ? static_cast<float>(r) : INFINITY);
+  }
+  ex.maybeDecide(0.0, {in});  // the first map: the layer is fitted to it
+  ex.control(0, 0.0, in);      // the scan goes into the layer
+  ex.maybeDecide(1.0, {in});   // and into the planning map
+  const auto value = [](const GridMap& m, double x, double y) {
+    Cell c;
+    EXPECT_TRUE(m.worldToCell({x, y}, &c));
+    return static_cast<int>(m.at(c));
+  };
+  EXPECT_EQ(value(ex.groundMap(), 3.02, 2.52), 0);
+  EXPECT_GE(value(ex.planningMap(0), 3.02, 2.52), 65);   // the wall, within laser_layer_range
+  EXPECT_GE(value(ex.planningMap(0), 3.02, 3.82), 65);   // 1.3 m aside: 2.4 m away
+  EXPECT_EQ(value(ex.planningMap(0), 3.02, 4.52), 0);     // 2.8 m away: beyond the range
+  EXPECT_GE(value(ex.groundMap(), 1.55, 2.45), 65);
+  EXPECT_EQ(value(ex.planningMap(0), 1.55, 2.45), 0);     // the speckle the laser saw through
+  ExecutorParams off;
+  off.laser_layer_range = 0;
+  Executor ex_off(team(1), ours.plugins(), off);
+  ex_off.maybeDecide(0.0, {in});
+  ex_off.control(0, 0.0, in);
+  ex_off.maybeDecide(1.0, {in});
+  EXPECT_EQ(value(ex_off.planningMap(0), 3.02, 2.52), 0);
+}
+
 TEST(Executor, RejectsAnIncompleteSetOfPlugins) {
   Ours ours;
   ExecutorPlugins p = ours.plugins();

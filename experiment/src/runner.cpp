@@ -153,6 +153,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"turn_rate", {&e.turn_rate, 0.05, 1.5, false}},
                {"share_frontiers", {nullptr, 0, 0, false, &e.share_frontiers}},
                {"plan_on_local_map", {nullptr, 0, 0, false, &e.plan_on_local_map}},
+               {"laser_layer_range", {&e.laser_layer_range, 0, 100, false}},
                {"max_speed", {&f.max_speed, 0.01, 0.5, false}},
                {"max_turn_rate", {&f.max_turn_rate, 0.05, 1.5, false}},
                {"lookahead", {&f.lookahead, 0.05, 10, false}},

@@ -40,6 +40,92 @@ Executor::Executor(std::vector<AgentSpec> team, ExecutorPlugins plugins, Executo
   records_.resize(team_.size());
   followers_.assign(team_.size(), PathFollower(params_.follower));
   local_.resize(team_.size());
+  laser_layer_.resize(team_.size());
+  layer_margin_.assign(team_.size(), 0);
+  planning_.resize(team_.size());
+  last_scan_pose_.resize(team_.size());
+  has_scan_pose_.assign(team_.size(), false);
+}
+
+const GridMap& Executor::planningMap(std::size_t agent) const {
+  const GridMap& p = planning_.at(agent);
+  return p.empty() ? baseMap(agent) : p;
+}
+
+namespace {
+constexpr int8_t kLayerFree = 0, kLayerHit = 1;  // laser layer cells; -1 = not seen
+bool sameGeometry(const GridMap& a, const GridMap& b) {
+  return a.width() == b.width() && a.height() == b.height() && a.resolution() == b.resolution() &&
+         a.origin().x == b.origin().x && a.origin().y == b.origin().y && a.origin().yaw == b.origin().yaw;
+}
+}  // namespace
+
+void Executor::fitLaserLayer(std::size_t i) {
+  // The layer is a grid with the base map's cells plus a margin of the laser range on each
+  // side (walls the ORB map never saw may lie beyond its extent); it is re-fitted, keeping what
+  // it holds, when the base map grows.
+  const GridMap& base = baseMap(i);
+  if (base.empty()) return;
+  const int m = static_cast<int>(std::ceil(params_.laser_layer_range / base.resolution()));
+  const Pose2D& o = base.origin();
+  const double c = std::cos(o.yaw), s = std::sin(o.yaw), d = m * base.resolution();
+  GridMap want(base.width() + 2 * m, base.height() + 2 * m, base.resolution(), {o.x - c * d + s * d, o.y - s * d - c * d, o.yaw});
+  GridMap& layer = laser_layer_[i];
+  if (sameGeometry(layer, want)) return;
+  if (!layer.empty()) {
+    for (int y = 0; y < layer.height(); ++y)
+      for (int x = 0; x < layer.width(); ++x) {
+        const int8_t v = layer.at(x, y);
+        Cell cell;
+        if (v >= 0 && want.worldToCell(layer.cellCenter(x, y), &cell)) want.set(cell, v);
+      }
+  }
+  layer = std::move(want);
+  layer_margin_[i] = m;
+}
+
+void Executor::integrateScan(std::size_t i, const Pose2D& pose, const RangeScan& scan) {
+  GridMap& layer = laser_layer_[i];
+  if (layer.empty()) return;  // before the first map: nothing to plan on yet
+  const double range = params_.laser_layer_range;
+  const double res = layer.resolution(), step = 0.5 * res;
+  for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
+    const double r = scan.ranges[k];
+    const bool hit = std::isfinite(r) && r <= scan.range_max && r <= range;
+    // clear the cells the beam passed through, short of the cell it hit; last observation wins
+    const double clear_to = hit ? r - res : std::min(range, scan.range_max);
+    const double a = pose.yaw + scan.angle_min + static_cast<double>(k) * scan.angle_increment;
+    const double c = std::cos(a), sn = std::sin(a);
+    Cell cell;
+    for (double d = 0.0; d < clear_to; d += step)
+      if (layer.worldToCell({pose.x + d * c, pose.y + d * sn}, &cell)) layer.set(cell, kLayerFree);
+    if (hit && layer.worldToCell({pose.x + r * c, pose.y + r * sn}, &cell)) layer.set(cell, kLayerHit);
+  }
+}
+
+void Executor::updatePlanningMaps() {
+  for (std::size_t i = 0; i < team_.size(); ++i) {
+    planning_[i] = GridMap();
+    if (team_[i].is_uav || params_.laser_layer_range <= 0 || baseMap(i).empty()) continue;
+    fitLaserLayer(i);
+    planning_[i] = baseMap(i);
+    GridMap& m = planning_[i];
+    const GridMap& layer = laser_layer_[i];
+    const int off = layer_margin_[i];
+    const int occupied = OccupancyThresholds().occupied_from;
+    // free first (clears ORB speckle the laser sees through), then the returns on top
+    for (int y = 0; y < m.height(); ++y)
+      for (int x = 0; x < m.width(); ++x)
+        if (layer.at(x + off, y + off) == kLayerFree && m.at(x, y) >= occupied) m.set(x, y, 0);
+    for (int y = 0; y < m.height(); ++y)
+      for (int x = 0; x < m.width(); ++x) {
+        if (layer.at(x + off, y + off) != kLayerHit) continue;
+        // a 3x3 block, so that a single return is not dropped as speckle by the planner
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            if (m.inBounds(x + dx, y + dy)) m.set(x + dx, y + dy, 100);
+      }
+  }
 }
 
 Pose2D Executor::commonPose(std::size_t agent, const Pose2D& slam_pose) const {
@@ -69,7 +155,7 @@ void Executor::updateMaps(const std::vector<AgentInput>& in) {
   iou_ = ground_maps.size() >= 2 ? computeIou(ground_maps) : IouMap();
 }
 
-const GridMap& Executor::planningMap(std::size_t agent) const {
+const GridMap& Executor::baseMap(std::size_t agent) const {
   return params_.plan_on_local_map ? local_.at(agent) : ground_map_;
 }
 
@@ -107,7 +193,7 @@ void Executor::startGoal(std::size_t i, double t, const Point2D& goal, Path path
   r.has_goal = true;
   r.path = path;
   r.goal_since = r.last_plan = r.progress_since = t;
-  r.best_distance = std::numeric_limits<double>::infinity();
+  r.best_distance = r.best_remaining = std::numeric_limits<double>::infinity();
   followers_[i].setPath(std::move(path));
   if (mode == RobotMode::Exploring) {
     r.goals_issued.push_back(goal);
@@ -134,13 +220,13 @@ void Executor::finishGoal(std::size_t i, double t, GoalOutcome outcome, const st
   followers_[i].clear();
 }
 
-void Executor::startTurn(std::size_t i, const Pose2D& pose) {
+void Executor::startTurn(std::size_t i, const Pose2D& pose, bool no_goal) {
   RobotRecord& r = records_[i];
   r.mode = RobotMode::TurningInPlace;
   r.turn_accumulated = 0;
   r.last_yaw = pose.yaw;
   r.has_goal = false;
-  ++r.no_goal_turns;
+  if (no_goal) ++r.no_goal_turns;
 }
 
 void Executor::consultRelocalization(std::size_t i, double t, const std::vector<AgentInput>& in) {
@@ -157,8 +243,7 @@ void Executor::consultRelocalization(std::size_t i, double t, const std::vector<
   const Pose2D pose = ctx.self().pose;
   if (d.action == RelocalizationDecision::Action::TurnInPlace) {
     followers_[i].clear();
-    startTurn(i, pose);
-    --r.no_goal_turns;  // counted as a re-localization, not as a missing goal
+    startTurn(i, pose, /*no_goal=*/false);  // a re-localization, not a missing goal
     ++r.relocalizations;
     r.last_event = "relocalize: turn in place (" + d.reason + ")";
     return;
@@ -184,6 +269,7 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
   const auto t_cycle = Clock::now();
   auto t0 = Clock::now();
   updateMaps(in);
+  updatePlanningMaps();
   tm.maps = msSince(t0);
 
   std::vector<std::size_t> ground;
@@ -196,8 +282,8 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
     bl.erase(std::remove_if(bl.begin(), bl.end(), [&](const auto& e) { return t - e.second > params_.blacklist_expiry; }),
              bl.end());
     // a goal whose surroundings someone has mapped meanwhile is done (not saved: not visited)
-    if (r.mode == RobotMode::Exploring && !planningMap(i).empty() &&
-        unknownFractionDisc(planningMap(i), r.goal, params_.explored_radius) == 0.0) {
+    if (r.mode == RobotMode::Exploring && !baseMap(i).empty() &&
+        unknownFractionDisc(baseMap(i), r.goal, params_.explored_radius) == 0.0) {
       finishGoal(i, t, GoalOutcome::Abandoned, "goal area explored");
     }
   }
@@ -330,6 +416,15 @@ VelocityCommand Executor::control(std::size_t i, double t, const AgentInput& inp
   if (team_.at(i).is_uav) return {};
   RobotRecord& r = records_[i];
   const Pose2D pose = commonPose(i, input.pose);
+  // the laser layer takes a scan when the SLAM pose has just been updated (the camera frame and
+  // the scan are of the same instant), not with a pose that lags a turning robot
+  if (params_.laser_layer_range > 0 && !input.scan.empty()) {
+    const Pose2D& last = last_scan_pose_[i];
+    if (!has_scan_pose_[i] || last.x != input.pose.x || last.y != input.pose.y || last.yaw != input.pose.yaw)
+      integrateScan(i, pose, input.scan);
+    last_scan_pose_[i] = input.pose;
+    has_scan_pose_[i] = true;
+  }
   switch (r.mode) {
     case RobotMode::Idle:
       return {};
@@ -355,9 +450,15 @@ VelocityCommand Executor::control(std::size_t i, double t, const AgentInput& inp
     finishGoal(i, t, GoalOutcome::Failed, "goal timeout");
     return {};
   }
+  // progress: the straight-line distance to the goal or the length of the path still to go
+  // fell by progress_min (a path around a wall first leads away from the goal)
   const double d = distance(pose.position(), r.goal);
-  if (d < r.best_distance - params_.progress_min || !std::isfinite(r.best_distance)) {
-    r.best_distance = d;
+  const double rem = f.remainingLength(pose);
+  const bool closer = d < r.best_distance - params_.progress_min || !std::isfinite(r.best_distance);
+  const bool along = rem < r.best_remaining - params_.progress_min || !std::isfinite(r.best_remaining);
+  if (closer || along) {
+    r.best_distance = std::min(r.best_distance, d);
+    r.best_remaining = std::min(r.best_remaining, rem);
     r.progress_since = t;
   } else if (t - r.progress_since > params_.progress_window) {
     finishGoal(i, t, GoalOutcome::Failed, "no progress");
@@ -372,6 +473,7 @@ VelocityCommand Executor::control(std::size_t i, double t, const AgentInput& inp
     }
     r.path = plan.path;
     f.setPath(plan.path);
+    r.best_remaining = f.remainingLength(pose);  // the new path is the reference from here on
   }
   return f.update(pose, input.scan);
 }

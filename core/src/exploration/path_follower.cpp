@@ -15,6 +15,13 @@ bool PathFollower::reached(const Pose2D& pose) const {
   return !path_.empty() && distance(pose.position(), path_.back().position()) <= p_.goal_tolerance;
 }
 
+double PathFollower::remainingLength(const Pose2D& pose) const {
+  if (path_.empty()) return 0.0;
+  double len = distance(pose.position(), path_[target_].position());
+  for (std::size_t k = target_; k + 1 < path_.size(); ++k) len += distance(path_[k].position(), path_[k + 1].position());
+  return len;
+}
+
 double PathFollower::nearestAhead(const RangeScan& scan, double half_angle) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {

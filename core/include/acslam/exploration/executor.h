@@ -41,6 +41,13 @@ struct ExecutorParams {
   bool share_frontiers = true;
   // Paths are planned on the robot's own map instead of the ground robots' merged map (MEXP).
   bool plan_on_local_map = false;
+  // Laser layer (costmap-style): each robot's laser returns within this range (m) mark cells as
+  // obstacles and the cells its beams pass through as free, last observation wins, in a
+  // per-robot layer in the common frame that is overlaid on the merged map for path planning
+  // only (frontiers, coverage and the maps the method sees are unchanged). The sparse ORB map
+  // misses textureless walls (or clears them with rays to floor points) and has speckle in
+  // open floor, so without it paths run through walls and not through free corridors. 0 = off.
+  double laser_layer_range = 2.5;
   PathFollowerParams follower;
 };
 
@@ -81,7 +88,7 @@ struct RobotRecord {
   Point2D goal;
   bool has_goal = false;
   Path path;
-  double goal_since = 0, last_plan = 0, progress_since = 0, best_distance = 0;
+  double goal_since = 0, last_plan = 0, progress_since = 0, best_distance = 0, best_remaining = 0;
   double turn_accumulated = 0, last_yaw = 0;
   Frontiers latest;                      // its latest locally filtered frontiers
   std::vector<Point2D> saved_goals;
@@ -115,6 +122,8 @@ class Executor {
   const GridMap& teamMap() const { return team_map_; }      // ground robots and UAVs
   const IouMap& iou() const { return iou_; }
   const GridMap& localMap(std::size_t agent) const { return local_.at(agent); }
+  // The map robot `agent` plans on: baseMap(agent) with its laser layer overlaid.
+  const GridMap& planningMap(std::size_t agent) const;
   Pose2D commonPose(std::size_t agent, const Pose2D& slam_pose) const;
 
   long cycles() const { return cycles_; }
@@ -126,13 +135,17 @@ class Executor {
 
  private:
   void updateMaps(const std::vector<AgentInput>& in);
-  const GridMap& planningMap(std::size_t agent) const;
+  // the ground robots' merged map, or the robot's own with plan_on_local_map
+  const GridMap& baseMap(std::size_t agent) const;
   ExplorationContext context(std::size_t agent, const std::vector<AgentInput>& in) const;
   void consultRelocalization(std::size_t i, double t, const std::vector<AgentInput>& in);
   void startGoal(std::size_t i, double t, const Point2D& goal, Path path, RobotMode mode);
   enum class GoalOutcome { Reached, Failed, Abandoned };
   void finishGoal(std::size_t i, double t, GoalOutcome outcome, const std::string& why);
-  void startTurn(std::size_t i, const Pose2D& pose);
+  void startTurn(std::size_t i, const Pose2D& pose, bool no_goal = true);
+  void fitLaserLayer(std::size_t i);
+  void integrateScan(std::size_t i, const Pose2D& pose, const RangeScan& scan);
+  void updatePlanningMaps();
 
   std::vector<AgentSpec> team_;
   ExecutorPlugins plugins_;
@@ -141,6 +154,13 @@ class Executor {
   std::vector<PathFollower> followers_;
   std::vector<GridMap> local_;
   GridMap ground_map_, team_map_;
+  // per robot: the laser layer (-1 not seen, 0 free, 1 hit; last observation wins), a grid
+  // with the base map's cells plus a margin of layer_margin_ cells on each side
+  std::vector<GridMap> laser_layer_;
+  std::vector<int> layer_margin_;
+  std::vector<GridMap> planning_;                          // per robot: ground map + its laser layer
+  std::vector<Pose2D> last_scan_pose_;
+  std::vector<bool> has_scan_pose_;
   IouMap iou_;
   std::vector<Point2D> assigned_;  // every goal issued, all robots, in order
   double next_cycle_ = 0.0;

@@ -46,6 +46,8 @@ class PathFollower {
   const Path& path() const { return path_; }
   // True once the pose came within goal_tolerance of the last pose of the path.
   bool reached(const Pose2D& pose) const;
+  // Length of the path still to go from `pose`: to the current target pose, then along the rest.
+  double remainingLength(const Pose2D& pose) const;
   // Command toward the path from `pose`; scan may be empty (no avoidance).
   VelocityCommand update(const Pose2D& pose, const RangeScan& scan);
   // Turning in place toward `heading` (used by turn-in-place recovery).
