@@ -286,6 +286,74 @@ TEST(OctoMapper, SameTreeAsOctomapInsertPointCloud) {
     EXPECT_NE(ref.search(it.getCoordinate()), nullptr) << it.getCoordinate();
 }
 
+// The leaf walk that updateGrid projects with must give the grid one tree lookup per column and
+// voxel height gives, also where pruned nodes span several columns, heights and the band's ends.
+TEST(OctoMapper, LeafWalkProjectionEqualsPerColumnLookups) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // boxes of points (every voxel of a box an endpoint, so occupied) and clutter; scans repeated
+  // from a few origins saturate the log-odds, so octomap prunes free space and box interiors
+  std::vector<Eigen::Vector3d> scene;
+  for (int b = 0; b < 12; ++b) {
+    const double x0 = -3.0 + 6.0 * u(rng), y0 = -3.0 + 6.0 * u(rng), z0 = -0.2 + 1.2 * u(rng);
+    const double sx = 0.1 + 0.5 * u(rng), sy = 0.1 + 0.5 * u(rng), sz = 0.1 + 0.6 * u(rng);
+    for (double x = x0; x < x0 + sx; x += 0.025)
+      for (double y = y0; y < y0 + sy; y += 0.025)
+        for (double z = z0; z < z0 + sz; z += 0.025) scene.emplace_back(x, y, z);
+  }
+  for (int i = 0; i < 3000; ++i) scene.emplace_back(-4.0 + 8.0 * u(rng), -4.0 + 8.0 * u(rng), -0.1 + 1.5 * u(rng));
+  // the UAV band (z_top from the highest point) and one whose ends cut voxels of pruned nodes
+  OctoMapperParams ground, uav, odd;
+  uav.z_min = 0.6;
+  uav.z_max = 100.0;
+  odd.z_min = 0.13;
+  odd.z_max = 0.71;
+  for (const OctoMapperParams& params : {ground, uav, odd}) {
+    OctoMapper m(params);
+    auto compare = [&](const char* when) {
+      const GridMap walk = m.reprojected(false), lookups = m.reprojected(true);
+      ASSERT_FALSE(lookups.empty()) << when;
+      EXPECT_EQ(walk.data(), lookups.data()) << when;
+      EXPECT_EQ(m.grid().data(), lookups.data()) << when << ": the incremental grid";
+      std::size_t free = 0, occ = 0;
+      for (int8_t v : lookups.data()) {
+        free += v == GridMap::kFree;
+        occ += v == GridMap::kOccupied;
+      }
+      EXPECT_GT(free, 1000u) << when;
+      EXPECT_GT(occ, 100u) << when;
+    };
+    const std::vector<Eigen::Vector3d> origins = {{0.0, 0.0, 0.8}, {2.0, 1.0, 0.4}, {-2.0, -1.5, 1.2}};
+    for (int round = 0; round < 4; ++round)
+      for (const auto& o : origins) {
+        m.insert(scene, o);
+        m.updateGrid();
+      }
+    // pruned leaves (coarser than a voxel) in the band
+    std::size_t coarse = 0;
+    for (auto it = m.tree().begin_leafs(); it != m.tree().end_leafs(); ++it)
+      coarse += it.getDepth() < m.tree().getTreeDepth() && std::abs(it.getZ() - 0.5) < 0.5;
+    EXPECT_GT(coarse, 100u);
+    compare("incremental");
+    // two small scans far apart: few columns in a large box, projected one column at a time
+    for (const double d : {-12.0, 12.0}) {
+      std::vector<Eigen::Vector3d> wall;
+      for (double y = -0.3; y <= 0.3; y += 0.025)
+        for (double z = 0.0; z <= 1.5; z += 0.025) wall.emplace_back(d + 1.0, d + y, z);
+      m.insert(wall, {d, d, 0.8});
+    }
+    m.updateGrid();
+    compare("sparse columns");
+    // a rebuild: one batch into the emptied tree, every column reported as changed
+    m.clear();
+    for (int round = 0; round < 2; ++round)
+      for (const auto& o : origins) m.insert(scene, o, /*lazy=*/true);
+    m.finishBatch();
+    m.updateGrid();
+    compare("rebuild");
+  }
+}
+
 TEST(MapQuality, HandComputedImages) {
   // a 40 x 30 room: walls on the border, free inside
   GridMap truth(40, 30, 0.1, {0, 0, 0}, 0);

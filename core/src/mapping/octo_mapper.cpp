@@ -204,6 +204,12 @@ void OctoMapper::finishBatch() {
   tree_->updateInnerOccupancy();
 }
 
+double OctoMapper::zTop() const {
+  // nothing is mapped above the highest point or sensor inserted (getMetricMax would traverse
+  // the whole tree)
+  return std::min(params_.z_max, max_z_ + params_.resolution);
+}
+
 int8_t OctoMapper::columnValue(double x, double y, double z_top) const {
   bool free = false;
   const double res = params_.resolution;
@@ -216,6 +222,92 @@ int8_t OctoMapper::columnValue(double x, double y, double z_top) const {
     free = true;
   }
   return free ? GridMap::kFree : GridMap::kUnknown;
+}
+
+namespace {
+
+// Depth-first over the nodes intersecting a key box; a leaf (possibly a pruned node covering
+// many voxels) raises the value of every column it covers, as the lookup at each of its heights
+// would: search() returns the leaf containing a key, or nothing where an inner node lacks the
+// child. kUnknown < kFree < kOccupied, so the maximum is "occupied if any, else free if any".
+struct BandWalk {
+  const octomap::OcTree& tree;
+  uint32_t x0, x1, y0, y1, z0, z1;  // inclusive key box
+  int8_t* out;                      // row-major over [x0, x1] x [y0, y1]
+
+  // n covers keys [bx, bx + size) x [by, by + size) x [bz, bz + size)
+  void visit(const octomap::OcTreeNode* n, uint32_t bx, uint32_t by, uint32_t bz, uint32_t size) const {
+    if (!tree.nodeHasChildren(n)) {
+      const int8_t v = tree.isNodeOccupied(n) ? GridMap::kOccupied : GridMap::kFree;
+      const uint32_t xa = std::max(bx, x0), xb = std::min(bx + size - 1, x1);
+      const uint32_t ya = std::max(by, y0), yb = std::min(by + size - 1, y1);
+      const uint32_t w = x1 - x0 + 1;
+      for (uint32_t y = ya; y <= yb; ++y) {
+        int8_t* row = out + static_cast<std::size_t>(y - y0) * w;
+        for (uint32_t x = xa; x <= xb; ++x) row[x - x0] = std::max(row[x - x0], v);
+      }
+      return;
+    }
+    const uint32_t half = size / 2;
+    for (unsigned i = 0; i < 8; ++i) {
+      // octomap's child index: bit 0 is x, bit 1 y, bit 2 z (the upper half of the parent)
+      const uint32_t cx = bx + (i & 1 ? half : 0), cy = by + (i & 2 ? half : 0), cz = bz + (i & 4 ? half : 0);
+      if (cx > x1 || cx + half <= x0 || cy > y1 || cy + half <= y0 || cz > z1 || cz + half <= z0) continue;
+      if (tree.nodeChildExists(n, i)) visit(tree.getNodeChild(n, i), cx, cy, cz, half);
+    }
+  }
+};
+
+}  // namespace
+
+bool OctoMapper::bandKeys(uint16_t* kz0, uint16_t* kz1) const {
+  // The heights columnValue looks up, as keys: computed by its loop, float coordinates and all,
+  // so the band's ends are the same voxels. Steps of one resolution land near voxel centres, so
+  // the keys are consecutive and the band is the range [kz0, kz1].
+  const double res = params_.resolution, z_top = zTop();
+  const double zc = (std::floor(params_.z_min / res) + 0.5) * res;
+  bool any = false;
+  for (double z = zc < params_.z_min ? zc + res : zc; z <= z_top; z += res) {
+    octomap::key_type k;
+    if (!tree_->coordToKeyChecked(static_cast<double>(static_cast<float>(z)), k)) continue;
+    if (!any) *kz0 = k;
+    *kz1 = k;
+    any = true;
+  }
+  return any;
+}
+
+void OctoMapper::projectLeaves(uint16_t kx0, uint16_t ky0, int w, int h, uint16_t kz0, uint16_t kz1, int8_t* out) const {
+  std::fill(out, out + static_cast<std::size_t>(w) * h, GridMap::kUnknown);
+  const octomap::OcTreeNode* root = tree_->getRoot();
+  if (!root || w <= 0 || h <= 0) return;
+  const BandWalk walk{*tree_, kx0, kx0 + static_cast<uint32_t>(w) - 1, ky0, ky0 + static_cast<uint32_t>(h) - 1, kz0, kz1, out};
+  walk.visit(root, 0, 0, 0, uint32_t{1} << tree_->getTreeDepth());
+}
+
+GridMap OctoMapper::reprojected(bool per_column) const {
+  GridMap g = grid_;
+  if (g.empty()) return g;
+  std::vector<octomap::key_type> kx(static_cast<std::size_t>(g.width())), ky(static_cast<std::size_t>(g.height()));
+  for (int x = 0; x < g.width(); ++x) kx[static_cast<std::size_t>(x)] = tree_->coordToKey(g.cellCenter(x, 0).x);
+  for (int y = 0; y < g.height(); ++y) ky[static_cast<std::size_t>(y)] = tree_->coordToKey(g.cellCenter(0, y).y);
+  const double z_top = zTop();
+  if (per_column) {
+    for (int y = 0; y < g.height(); ++y)
+      for (int x = 0; x < g.width(); ++x)
+        g.set(x, y, columnValue(tree_->keyToCoord(kx[static_cast<std::size_t>(x)]), tree_->keyToCoord(ky[static_cast<std::size_t>(y)]), z_top));
+    return g;
+  }
+  const auto [x_lo, x_hi] = std::minmax_element(kx.begin(), kx.end());
+  const auto [y_lo, y_hi] = std::minmax_element(ky.begin(), ky.end());
+  const int w = *x_hi - *x_lo + 1, h = *y_hi - *y_lo + 1;
+  std::vector<int8_t> band(static_cast<std::size_t>(w) * h, GridMap::kUnknown);
+  uint16_t kz0 = 0, kz1 = 0;
+  if (bandKeys(&kz0, &kz1)) projectLeaves(*x_lo, *y_lo, w, h, kz0, kz1, band.data());
+  for (int y = 0; y < g.height(); ++y)
+    for (int x = 0; x < g.width(); ++x)
+      g.set(x, y, band[static_cast<std::size_t>(ky[static_cast<std::size_t>(y)] - *y_lo) * w + (kx[static_cast<std::size_t>(x)] - *x_lo)]);
+  return g;
 }
 
 void OctoMapper::ensureCovers(double x, double y) {
@@ -247,22 +339,44 @@ void OctoMapper::ensureCovers(double x, double y) {
 }
 
 std::size_t OctoMapper::updateGrid() {
-  // Unique changed columns.
-  std::set<std::pair<octomap::key_type, octomap::key_type>> columns;
-  for (auto it = tree_->changedKeysBegin(); it != tree_->changedKeysEnd(); ++it) columns.insert({it->first[0], it->first[1]});
+  // Unique changed columns, in (kx, ky) order: the grid grows in the order they are visited, so
+  // the order is part of the result. A sorted vector, not a set: a rebuild changes every column.
+  std::vector<uint32_t>& columns = batch_columns_;
+  for (auto it = tree_->changedKeysBegin(); it != tree_->changedKeysEnd(); ++it)
+    columns.push_back(uint32_t{it->first[0]} << 16 | it->first[1]);
   tree_->resetChangeDetection();
-  if (columns.empty()) return 0;
-  // nothing is mapped above the highest point or sensor inserted (getMetricMax would traverse
-  // the whole tree)
-  const double z_top = std::min(params_.z_max, max_z_ + params_.resolution);
-  for (const auto& [kx, ky] : columns) {
+  std::sort(columns.begin(), columns.end());
+  columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+  const std::size_t n = columns.size();
+  if (n == 0) return 0;
+  // One leaf walk over the changed columns' bounding box when they fill enough of it (about as
+  // many node visits as a few lookups per column), else a walk per column, which shares the
+  // descent from the root between the column's heights.
+  uint16_t kx0 = static_cast<uint16_t>(columns.front() >> 16), kx1 = static_cast<uint16_t>(columns.back() >> 16);
+  uint16_t ky0 = 0xffff, ky1 = 0;
+  for (uint32_t c : columns) {
+    ky0 = std::min(ky0, static_cast<uint16_t>(c & 0xffff));
+    ky1 = std::max(ky1, static_cast<uint16_t>(c & 0xffff));
+  }
+  const int w = kx1 - kx0 + 1, h = ky1 - ky0 + 1;
+  const bool box = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) <= 4 * n;
+  uint16_t kz0 = 0, kz1 = 0;
+  const bool in_band = bandKeys(&kz0, &kz1);  // else every column is unknown
+  std::vector<int8_t> band(box ? static_cast<std::size_t>(w) * h : 0, GridMap::kUnknown);
+  if (box && in_band) projectLeaves(kx0, ky0, w, h, kz0, kz1, band.data());
+  for (uint32_t col : columns) {
+    const uint16_t kx = static_cast<uint16_t>(col >> 16), ky = static_cast<uint16_t>(col & 0xffff);
     const double x = tree_->keyToCoord(kx), y = tree_->keyToCoord(ky);
     ensureCovers(x, y);
     Cell c;
     if (!grid_.worldToCell({x, y}, &c)) continue;
-    grid_.set(c, columnValue(x, y, z_top));
+    int8_t v = GridMap::kUnknown;
+    if (box) v = band[static_cast<std::size_t>(ky - ky0) * w + (kx - kx0)];
+    else if (in_band) projectLeaves(kx, ky, 1, 1, kz0, kz1, &v);
+    grid_.set(c, v);
   }
-  return columns.size();
+  columns.clear();
+  return n;
 }
 
 std::size_t OctoMapper::leafCount() const { return tree_->getNumLeafNodes(); }
@@ -270,6 +384,7 @@ std::size_t OctoMapper::leafCount() const { return tree_->getNumLeafNodes(); }
 void OctoMapper::clear() {
   max_z_ = -1e300;
   scratch_->batch.release();
+  batch_columns_.clear();
   tree_->clear();
   tree_->resetChangeDetection();
   grid_ = GridMap();

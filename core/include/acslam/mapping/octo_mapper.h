@@ -5,13 +5,16 @@
 // there and no occupied one, unknown otherwise. So floor points below the band are not
 // obstacles, yet the rays to them clear the band (how a ground robot sees free floor), and a
 // UAV with band [1, inf) ignores furniture below 1 m. The grid is kept incrementally: only the
-// columns OctoMap reports as changed are recomputed, and it grows as the map does.
+// columns OctoMap reports as changed are recomputed, and it grows as the map does. Many changed
+// columns (a rebuild changes all) are recomputed by one walk over the tree's leaves in the band
+// instead of one lookup per column and height.
 // Insertion follows octomap's insertPointCloud(discretize = true) exactly (the same voxels get
 // the same updates, so the map is the same) but without its per-scan hash sets; a batch (a
 // rebuild) accumulates the log-odds of every voxel in a flat table and writes each voxel to the
 // tree once, instead of descending the tree once per voxel per scan.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -47,6 +50,9 @@ class OctoMapper {
   // Recomputes the grid columns changed since the last call; returns how many.
   std::size_t updateGrid();
   const GridMap& grid() const { return grid_; }
+  // Every column of grid() recomputed from the tree, by the leaf walk updateGrid uses or, with
+  // per_column, by one tree lookup per voxel height (the reference the walk must equal).
+  GridMap reprojected(bool per_column) const;
   std::size_t leafCount() const;
   const octomap::OcTree& tree() const { return *tree_; }
   // Forgets everything (used to rebuild the map after a loop closure moved the keyframes).
@@ -59,13 +65,23 @@ class OctoMapper {
   // scratch_->free / scratch_->occupied, disjoint, each voxel once.
   void computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin);
   void ensureCovers(double x, double y);
+  // Highest voxel centre height the band projection looks at.
+  double zTop() const;
   int8_t columnValue(double x, double y, double z_top) const;
+  // The band's voxel heights as the key range [kz0, kz1]; false if the band holds none.
+  bool bandKeys(uint16_t* kz0, uint16_t* kz1) const;
+  // The band values of the columns with keys [kx0, kx0 + w) x [ky0, ky0 + h), row-major into
+  // out, from the leaves intersecting heights [kz0, kz1] (exactly what columnValue finds).
+  void projectLeaves(uint16_t kx0, uint16_t ky0, int w, int h, uint16_t kz0, uint16_t kz1, int8_t* out) const;
 
   OctoMapperParams params_;
   std::unique_ptr<octomap::OcTree> tree_;
   std::unique_ptr<Scratch> scratch_;
   GridMap grid_;
   double max_z_ = -1e300;
+  // Columns (kx << 16 | ky) written by a batch into an empty tree, which skips octomap's change
+  // detection: every voxel is new there, so they are exactly the columns it would report.
+  std::vector<uint32_t> batch_columns_;
 };
 
 }  // namespace acslam
