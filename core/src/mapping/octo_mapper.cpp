@@ -199,7 +199,16 @@ void OctoMapper::finishBatch() {
     s.batch.release();  // a rebuild's table is large; the next batch is a rebuild again
     // sorted keys visit the tree in order (fewer cache misses than the table's hash order)
     std::sort(voxels.begin(), voxels.end());
+    // Into an empty tree (a rebuild) every voxel is new, so octomap would report each as
+    // changed, at a hash-map node allocation per voxel; record their columns instead.
+    const bool empty = tree_->getRoot() == nullptr;
+    if (empty) {
+      tree_->enableChangeDetection(false);
+      batch_columns_.reserve(batch_columns_.size() + voxels.size());
+      for (const auto& [k, v] : voxels) batch_columns_.push_back(static_cast<uint32_t>((k & 0xffff) << 16 | ((k >> 16) & 0xffff)));
+    }
     for (const auto& [k, v] : voxels) tree_->setNodeValue(unpack(k), v, /*lazy_eval=*/true);
+    if (empty) tree_->enableChangeDetection(true);
   }
   tree_->updateInnerOccupancy();
 }
