@@ -170,4 +170,13 @@ TEST(ExperimentCli, ShortRunWritesTheSummaryAndBadInputIsRejected) {
     EXPECT_TRUE(has(r.out, needle)) << needle << "\n" << r.out;
   }
   EXPECT_TRUE(fileExists(dir + "/run/summary.json"));
+  // the figure of runs, and its errors
+  const std::string plot = sourceDir() + "/scripts/plot_runs.py";
+  r = runCommand(plot + " " + dir + "/run " + dir + "/run --out " + dir + "/figure.png");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(fileExists(dir + "/figure.png"));
+  r = runCommand(plot + " " + dir + "/nosuch --out " + dir + "/figure2.png");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_TRUE(has(r.out, "nosuch: missing timeseries.csv")) << r.out;
+  EXPECT_FALSE(fileExists(dir + "/figure2.png"));
 }

@@ -327,7 +327,8 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
       const Pose2D pose = ctx.self().pose;
       auto& cands = candidates[i];
       for (const Frontier& f : list) {
-        if (distance(f.point, pose.position()) < params_.min_goal_distance) continue;
+        // a candidate within the goal tolerance would count as reached the moment it is issued
+        if (distance(f.point, pose.position()) < std::max(params_.min_goal_distance, params_.follower.goal_tolerance)) continue;
         GoalCandidate c;
         c.frontier = f;
         const PlanResult plan =

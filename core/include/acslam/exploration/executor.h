@@ -33,7 +33,7 @@ struct ExecutorParams {
   double progress_window = 15.0;     // s in which the distance to the goal must fall ...
   double progress_min = 0.25;        // ... by this much (m), else the goal is blacklisted
   double blacklist_expiry = 180.0;   // s after which a blacklisted point may be chosen again
-  double min_goal_distance = 0.25;   // m: candidates closer to the robot are dropped
+  double min_goal_distance = 0.25;   // m: candidates closer to the robot (or within the goal tolerance) are dropped
   double explored_radius = 0.3;      // m: a goal whose disc has no unknown cell left is done
   double turn_rate = 0.8;            // rad/s of the turn in place when no goal is found
   // The server stage sees every robot's frontiers (true: the paper, DCM) or only the asking
