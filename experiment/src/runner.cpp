@@ -128,7 +128,7 @@ static std::string stagesJson(const CycleTiming& t) {
 static std::string wallJson(const Summary& s) {
   std::ostringstream o;
   o << std::setprecision(5) << "{\"slam\": " << s.wall_slam_s << ", \"decisions\": " << s.wall_decisions_s
-    << ", \"other\": " << s.wall_other_s << "}";
+    << ", \"cameras\": " << s.wall_cameras_s << ", \"control\": " << s.wall_control_s << ", \"other\": " << s.wall_other_s << "}";
   return o.str();
 }
 
@@ -294,7 +294,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   std::vector<std::vector<double>> ate_err(n);
   std::vector<long> frames(n, 0);
   std::vector<std::vector<Point2D>> est_track(n);
-  double wall_slam = 0, wall_decisions = 0;
+  double wall_slam = 0, wall_decisions = 0, wall_control = 0;
   simulator.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
     ++frames[i];
     const auto& r = simulator.robot(i);
@@ -321,14 +321,16 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     if (simulator.robot(i).type == AgentType::Uav)
       pattern[i] = sim::lawnmower(world->geometry->contentBounds(), st.lawnmower_spacing, 0.5);
 
-  auto inputs = [&]() {
+  // with_graph: the pose-graph views, which only the decision cycles read (for ground robots:
+  // the UAV makes no decisions); a view is rebuilt after each loop closure, too costly per control step
+  auto inputs = [&](bool with_graph) {
     std::vector<AgentInput> in(n);
     for (std::size_t i = 0; i < n; ++i) {
       in[i].pose = slam[i]->basePose();
       in[i].state = slam[i]->tracker().state();
       in[i].dopt = slam[i]->dOptimality();
       in[i].grid = &slam[i]->grid();
-      in[i].graph = &slam[i]->graphView();
+      if (with_graph && !team[i].is_uav) in[i].graph = &slam[i]->graphView();
       in[i].scan = scans[i];
     }
     return in;
@@ -360,18 +362,20 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     if (k % decide_every == 0) {
       const auto td = Clock::now();
       for (auto& s : slam) s->updateGrid();
-      const bool decided = executor.maybeDecide(t, inputs());
+      const bool decided = executor.maybeDecide(t, inputs(true));
       wall_decisions += std::chrono::duration<double>(Clock::now() - td).count();
       if (decided && opt.on_cycle) opt.on_cycle(t, executor);
     }
     if (k % control_every == 0) {
-      const auto in = inputs();
+      const auto tc = Clock::now();
+      const auto in = inputs(false);
       for (std::size_t i = 0; i < n; ++i) {
         if (team[i].is_uav) continue;
         const VelocityCommand c = executor.control(i, t, in[i]);
         simulator.setCommand(i, c.v, c.w);
         est_track[i].push_back(executor.commonPose(i, in[i].pose).position());
       }
+      wall_control += std::chrono::duration<double>(Clock::now() - tc).count();
     }
     for (std::size_t i = 0; i < n; ++i)
       if (!pattern[i].empty() && simulator.waypointReached(i)) {
@@ -417,7 +421,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     simulator.step();
   }
   for (auto& s : slam) s->updateGrid();
-  executor.maybeDecide(simulator.time() + st.executor.decision_period, inputs());  // final maps
+  executor.maybeDecide(simulator.time() + st.executor.decision_period, inputs(true));  // final maps
   Summary sm;
   sm.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   sm.world = world->spec.name;
@@ -441,7 +445,9 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   sm.decision_cycle_ms_median = sm.decision_cycle_ms.total;
   sm.wall_slam_s = wall_slam;
   sm.wall_decisions_s = wall_decisions;
-  sm.wall_other_s = std::max(0.0, sm.wall_s - wall_slam - wall_decisions);
+  sm.wall_cameras_s = simulator.cameraSeconds();
+  sm.wall_control_s = wall_control;
+  sm.wall_other_s = std::max(0.0, sm.wall_s - wall_slam - wall_decisions - sm.wall_cameras_s - wall_control);
   if (!executor.teamMap().empty()) {
     const MapQuality q = compareMaps(executor.teamMap(), world->ground_truth, r0);
     sm.mse = q.mse, sm.ssim = q.ssim, sm.ncc = q.ncc, sm.cs = q.cs;

@@ -40,6 +40,26 @@ struct OmplPlanner::Impl {
   double res = 0;
   Pose2D origin;
   std::vector<uint8_t> mask;
+  // masks of a few maps before it: the robots plan in turn, each on its own planning map
+  struct Cached {
+    std::size_t hash = 0;
+    int w = 0, h = 0;
+    double res = 0;
+    Pose2D origin;
+    std::vector<uint8_t> mask;
+  };
+  std::vector<Cached> cache;
+  static constexpr std::size_t kCached = 4;
+
+  // Makes the cached entry `c` current and the current one cached (O(1) swaps).
+  void swapWith(Cached& c) {
+    std::swap(hash, c.hash);
+    std::swap(w, c.w);
+    std::swap(h, c.h);
+    std::swap(res, c.res);
+    std::swap(origin, c.origin);
+    std::swap(mask, c.mask);
+  }
 
   static std::size_t hashOf(const GridMap& m) {
     std::size_t hv = std::hash<std::string_view>()(
@@ -57,6 +77,16 @@ struct OmplPlanner::Impl {
   void prepare(const GridMap& m) {
     const std::size_t hv = hashOf(m);
     if (hv == hash && !mask.empty()) return;
+    for (Cached& c : cache)
+      if (c.hash == hv && !c.mask.empty()) {
+        swapWith(c);
+        return;
+      }
+    if (!mask.empty()) {  // keep the current mask, dropping the oldest cached one
+      if (cache.size() >= kCached) cache.erase(cache.begin());
+      cache.emplace_back();
+      swapWith(cache.back());
+    }
     hash = hv;
     w = m.width();
     h = m.height();

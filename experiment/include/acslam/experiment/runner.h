@@ -69,8 +69,9 @@ struct Summary {
   double decision_cycle_ms_median = 0;
   CycleTiming decision_cycle_ms;  // median per stage
   // where the wall time went (s): SLAM (tracking and mapping of every agent), the decision
-  // cycles, and the rest (simulation, rendering, control, metrics)
-  double wall_slam_s = 0, wall_decisions_s = 0, wall_other_s = 0;
+  // cycles, rendering the cameras and lasers, the control steps (path following, re-planning,
+  // the laser layer), and the rest (physics, metrics, progress)
+  double wall_slam_s = 0, wall_decisions_s = 0, wall_cameras_s = 0, wall_control_s = 0, wall_other_s = 0;
   double mse = 0, ssim = 0, ncc = 0, cs = 0;
   double peak_rss_mb = 0;
   std::vector<AgentSummary> agents;
