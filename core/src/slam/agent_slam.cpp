@@ -88,9 +88,16 @@ Pose2D AgentSlam::basePose() const {
 }
 
 double AgentSlam::dOptimality() const {
+  // an eigen decomposition per edge: recomputed only when the graph changed (callers ask at
+  // every control step)
+  const std::size_t edges = tracker_.edges().size();
+  if (edges == dopt_edges_ && tracker_.loopClosures() == dopt_loops_) return dopt_;
   std::vector<Matrix6d> infos;
   for (const auto& e : tracker_.edges()) infos.push_back(e.information);
-  return meanEdgeDOptimality(infos);
+  dopt_ = meanEdgeDOptimality(infos);
+  dopt_edges_ = edges;
+  dopt_loops_ = tracker_.loopClosures();
+  return dopt_;
 }
 
 Matrix6d AgentSlam::latestCovariance() const {

@@ -78,6 +78,9 @@ class AgentSlam {
   mutable PoseGraphView view_;
   mutable std::size_t view_keyframes_ = 0;
   mutable int view_loops_ = -1;
+  mutable double dopt_ = 0.0;
+  mutable std::size_t dopt_edges_ = 0;
+  mutable int dopt_loops_ = -1;
 };
 
 }  // namespace acslam
