@@ -99,22 +99,13 @@ int run(ros::NodeHandle& pnh, ros::Publisher& summary) {
     m.data = s.toJson();
     summary.publish(m);
     return 0;
-  } catch (const acslam::ConfigError& e) {
-    std::cerr << "experiment: error: " << e.what() << std::endl;
-    publishError(summary, e.what());
-    return 2;
-  } catch (const acslam::WorldError& e) {
-    std::cerr << "experiment: error: " << e.what() << std::endl;
-    publishError(summary, e.what());
-    return 2;
-  } catch (const acslam::MapError& e) {
-    std::cerr << "experiment: error: " << e.what() << std::endl;
-    publishError(summary, e.what());
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << "experiment: error: " << e.what() << std::endl;
     publishError(summary, e.what());
-    return 1;
+    // bad input (preset, world, map) is exit 2, anything else 1
+    const bool bad_input = dynamic_cast<const acslam::ConfigError*>(&e) || dynamic_cast<const acslam::WorldError*>(&e) ||
+                           dynamic_cast<const acslam::MapError*>(&e);
+    return bad_input ? 2 : 1;
   }
 }
 }  // namespace
