@@ -114,7 +114,31 @@ double coverage(const GridMap& map, const GridMap& truth, const Pose2D& common_i
   return std::min(100.0, 100.0 * seen * truth.cellArea() / free_area);
 }
 
+std::string jsonTime(double t) {
+  if (t < 0) return "null";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(1) << t;
+  return o.str();
+}
+
+std::string coverageTimesJson(const CoverageTimes& c) {
+  return "{\"50\": " + jsonTime(c.t50) + ", \"90\": " + jsonTime(c.t90) + ", \"99\": " + jsonTime(c.t99) + "}";
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 }  // namespace
+
+void CoverageTimes::update(double t, double pct) {
+  if (t50 < 0 && pct >= 50.0) t50 = t;
+  if (t90 < 0 && pct >= 90.0) t90 = t;
+  if (t99 < 0 && pct >= 99.0) t99 = t;
+}
 
 static std::string stagesJson(const CycleTiming& t) {
   std::ostringstream o;
@@ -248,6 +272,25 @@ std::string Summary::toJson() const {
   perAgent("goals_issued", [](const AgentSummary& a) { return a.goals_issued; });
   perAgent("goals_reached", [](const AgentSummary& a) { return a.goals_reached; });
   perAgent("goals_failed", [](const AgentSummary& a) { return a.goals_failed; });
+  perAgent("frontiers_detected", [](const AgentSummary& a) { return a.frontiers_detected; });
+  perAgent("frontiers_after_filter", [](const AgentSummary& a) { return a.frontiers_after_filter; });
+  o << ",\n  \"time_to_coverage_s\": " << coverageTimesJson(time_to_coverage)
+    << ",\n  \"time_to_coverage_ground_s\": " << coverageTimesJson(time_to_coverage_ground);
+  o << ",\n  \"goals\": {";
+  bool first_agent = true;
+  for (const auto& a : agents) {
+    if (a.is_uav) continue;
+    o << (first_agent ? "" : ",") << "\n    \"" << jsonEscape(a.name) << "\": [";
+    first_agent = false;
+    for (std::size_t k = 0; k < a.goals.size(); ++k) {
+      const GoalEvent& g = a.goals[k];
+      o << (k ? ", " : "") << std::setprecision(2) << "{\"t\": " << g.t_issued << ", \"x\": " << g.goal.x
+        << ", \"y\": " << g.goal.y << ", \"mode\": \"" << toString(g.mode) << "\", \"t_end\": " << jsonTime(g.t_end)
+        << ", \"outcome\": \"" << (g.outcome.empty() ? "active" : g.outcome) << "\"}";
+    }
+    o << "]";
+  }
+  o << "\n  }" << std::setprecision(4);
   o << ",\n  \"map_quality\": {\"mse\": " << mse << ", \"ssim\": " << ssim << ", \"ncc\": " << ncc << ", \"cs\": " << cs
     << "},\n  \"peak_rss_mb\": " << peak_rss_mb << "\n}\n";
   return o.str();
@@ -336,15 +379,23 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     return in;
   };
 
-  if (!opt.out.empty()) makeDirectories(opt.out);
-  std::ofstream csv;
   if (!opt.out.empty()) {
-    csv.open(opt.out + "/timeseries.csv");
-    if (!csv) throw Error("cannot write " + opt.out + "/timeseries.csv");
+    makeDirectories(opt.out);
+    requireFreeSpace(opt.out, 20ull << 20);  // a run writes a few MB at most
+  }
+  std::ofstream csv;
+  const std::string csv_path = opt.out + "/timeseries.csv", csv_part = csv_path + ".part";
+  if (!opt.out.empty()) {
+    csv.open(csv_part);
+    if (!csv) throw Error("cannot write " + csv_part);
     csv << "t,wall_s,coverage_pct,coverage_ground_pct,iou_area_m2,frontiers_detected_total,frontiers_after_filter_total";
     for (const auto& a : team) {
       if (a.is_uav) continue;
       csv << "," << a.name << "_mode," << a.name << "_relocalizations," << a.name << "_lost_events," << a.name << "_dopt";
+      // frontiers of its last decision cycle: detected, after each local filter, after the server's
+      csv << "," << a.name << "_frontiers_detected";
+      for (const FrontierFilter* f : plugins.filters) csv << "," << a.name << "_after_" << f->id();
+      csv << "," << a.name << "_after_server";
     }
     csv << "\n";
   }
@@ -357,12 +408,17 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
            << opt.duration << " s, " << n << " agents" << std::endl;
   const auto t0 = Clock::now();
   double last_cov = 0, last_cov_ground = 0;
+  CoverageTimes cov_times, cov_times_ground;
   for (long k = 0; k <= steps; ++k) {
     const double t = simulator.time();
     if (k % decide_every == 0) {
       const auto td = Clock::now();
       for (auto& s : slam) s->updateGrid();
       const bool decided = executor.maybeDecide(t, inputs(true));
+      if (decided) {
+        cov_times.update(t, coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2));
+        cov_times_ground.update(t, coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2));
+      }
       wall_decisions += std::chrono::duration<double>(Clock::now() - td).count();
       if (decided && opt.on_cycle) opt.on_cycle(t, executor);
     }
@@ -395,6 +451,10 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
           const auto& r = executor.record(i);
           csv << "," << toString(r.mode) << "," << r.relocalizations << "," << slam[i]->tracker().lostEvents() << ","
               << std::setprecision(8) << slam[i]->dOptimality() << std::setprecision(2);
+          csv << "," << r.detected.size();
+          for (std::size_t k = 0; k < plugins.filters.size(); ++k)
+            csv << "," << (k < r.stage_counts.size() ? static_cast<long>(r.stage_counts[k]) : 0L);
+          csv << "," << std::max(0L, r.after_server);
         }
         csv << "\n";
       }
@@ -433,6 +493,10 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   sm.coverage_pct = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2);
   sm.coverage_ground_pct = coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2);
   sm.coverage_free_pct = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2, true);
+  cov_times.update(opt.duration, sm.coverage_pct);
+  cov_times_ground.update(opt.duration, sm.coverage_ground_pct);
+  sm.time_to_coverage = cov_times;
+  sm.time_to_coverage_ground = cov_times_ground;
   sm.iou_area_m2 = executor.iou().overlap_m2;
   sm.iou_intersection_m2 = executor.iou().intersection_m2;
   sm.iou_union_m2 = executor.iou().union_m2;
@@ -469,6 +533,9 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     a.goals_issued = static_cast<int>(r.goals_issued.size());
     a.goals_reached = r.goals_reached;
     a.goals_failed = r.goals_failed;
+    a.frontiers_detected = r.detected_total;
+    a.frontiers_after_filter = r.filtered_total;
+    a.goals = r.goal_log;
     sm.agents.push_back(a);
   }
   sm.peak_rss_mb = peakRssMb();
@@ -495,12 +562,21 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
       }
       cv::putText(img, world->spec.name + " / " + opt.method + " / seed " + std::to_string(opt.seed), {8, 20},
                   cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
-      if (!cv::imwrite(opt.out + "/map.png", img)) throw Error("cannot write " + opt.out + "/map.png");
+      std::vector<uchar> png;
+      if (!cv::imencode(".png", img, png)) throw Error("cannot encode " + opt.out + "/map.png");
+      writeFileAtomic(opt.out + "/map.png", std::string(png.begin(), png.end()));
     }
-    const std::string path = opt.out + "/summary.json";
-    std::ofstream js(path);
-    js << sm.toJson();
-    if (!js) throw Error("cannot write " + path);
+    std::ostringstream goals;
+    goals << "robot,t_issued,x,y,mode,t_end,outcome,reason\n" << std::fixed << std::setprecision(2);
+    for (const auto& a : sm.agents)
+      for (const GoalEvent& g : a.goals)
+        goals << csvField(a.name) << "," << g.t_issued << "," << g.goal.x << "," << g.goal.y << "," << toString(g.mode) << ","
+              << (g.t_end < 0 ? std::string() : jsonTime(g.t_end)) << "," << (g.outcome.empty() ? "active" : g.outcome)
+              << "," << csvField(g.reason) << "\n";
+    writeFileAtomic(opt.out + "/goals.csv", goals.str());
+    csv.close();
+    if (!csv || std::rename(csv_part.c_str(), csv_path.c_str()) != 0) throw Error("cannot write " + csv_path);
+    writeFileAtomic(opt.out + "/summary.json", sm.toJson());  // last: its presence marks a finished run
   }
   return sm;
 }

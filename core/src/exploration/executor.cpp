@@ -186,8 +186,21 @@ ExplorationContext Executor::context(std::size_t agent, const std::vector<AgentI
   return c;
 }
 
+namespace {
+// Ends the robot's open goal_log entry, if any (a goal can also be replaced by a
+// re-localization goal or a turn in place: outcome "preempted").
+void closeGoalLog(RobotRecord& r, double t, const char* outcome, const std::string& why) {
+  if (r.goal_log.empty() || r.goal_log.back().t_end >= 0) return;
+  GoalEvent& ev = r.goal_log.back();
+  ev.t_end = t;
+  ev.outcome = outcome;
+  ev.reason = why;
+}
+}  // namespace
+
 void Executor::startGoal(std::size_t i, double t, const Point2D& goal, Path path, RobotMode mode) {
   RobotRecord& r = records_[i];
+  closeGoalLog(r, t, "preempted", toString(mode));
   r.mode = mode;
   r.goal = goal;
   r.has_goal = true;
@@ -195,6 +208,11 @@ void Executor::startGoal(std::size_t i, double t, const Point2D& goal, Path path
   r.goal_since = r.last_plan = r.progress_since = t;
   r.best_distance = r.best_remaining = std::numeric_limits<double>::infinity();
   followers_[i].setPath(std::move(path));
+  GoalEvent ev;
+  ev.t_issued = t;
+  ev.goal = goal;
+  ev.mode = mode;
+  r.goal_log.push_back(ev);
   if (mode == RobotMode::Exploring) {
     r.goals_issued.push_back(goal);
     assigned_.push_back(goal);
@@ -214,6 +232,7 @@ void Executor::finishGoal(std::size_t i, double t, GoalOutcome outcome, const st
     ++r.goals_failed;
   }
   r.last_event = why;
+  closeGoalLog(r, t, outcome == GoalOutcome::Reached ? "reached" : outcome == GoalOutcome::Failed ? "failed" : "abandoned", why);
   r.mode = RobotMode::Idle;
   r.has_goal = false;
   r.path.clear();
@@ -243,6 +262,7 @@ void Executor::consultRelocalization(std::size_t i, double t, const std::vector<
   const Pose2D pose = ctx.self().pose;
   if (d.action == RelocalizationDecision::Action::TurnInPlace) {
     followers_[i].clear();
+    closeGoalLog(r, t, "preempted", "relocalize: turn in place");
     startTurn(i, pose, /*no_goal=*/false);  // a re-localization, not a missing goal
     ++r.relocalizations;
     r.last_event = "relocalize: turn in place (" + d.reason + ")";
@@ -297,6 +317,12 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
     const auto res = runFrontierPipeline(context(i, in), plugins_.detectors, plugins_.filters);
     detected_total_ += static_cast<long>(res.detected.size());
     filtered_total_ += static_cast<long>(res.filtered.size());
+    records_[i].detected_total += static_cast<long>(res.detected.size());
+    records_[i].filtered_total += static_cast<long>(res.filtered.size());
+    records_[i].detected = res.detected;
+    records_[i].stage_counts.clear();
+    for (const StageReport& st : res.stages)
+      if (st.kind == "filter") records_[i].stage_counts.push_back(st.frontiers_out);
     records_[i].latest = res.filtered;
   }
   tm.detect_filter = msSince(t0);
@@ -322,6 +348,7 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
         }
       }
       server_total_ += static_cast<long>(list.size());
+      records_[i].after_server = static_cast<long>(list.size());
       tm.server_filters += msSince(t0);
       t0 = Clock::now();
       const Pose2D pose = ctx.self().pose;

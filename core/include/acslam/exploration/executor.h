@@ -83,6 +83,16 @@ struct ExecutorPlugins {
 enum class RobotMode { Idle, Exploring, Relocalizing, TurningInPlace };
 const char* toString(RobotMode m);
 
+// One goal a robot was given: where, when, why and how it ended (for the run's goals.csv).
+struct GoalEvent {
+  double t_issued = 0;
+  Point2D goal;
+  RobotMode mode = RobotMode::Exploring;  // Exploring or Relocalizing
+  double t_end = -1;                      // -1 while the goal is active
+  std::string outcome;                    // reached, failed, abandoned (empty while active)
+  std::string reason;                     // the event that ended it
+};
+
 struct RobotRecord {
   RobotMode mode = RobotMode::Idle;
   Point2D goal;
@@ -91,6 +101,11 @@ struct RobotRecord {
   double goal_since = 0, last_plan = 0, progress_since = 0, best_distance = 0, best_remaining = 0;
   double turn_accumulated = 0, last_yaw = 0;
   Frontiers latest;                      // its latest locally filtered frontiers
+  Frontiers detected;                    // its latest detected frontiers, before the filters
+  long detected_total = 0, filtered_total = 0;  // summed over decision cycles
+  std::vector<std::size_t> stage_counts;  // last cycle: frontiers out of each local filter, in chain order
+  long after_server = -1;                 // frontiers after the server filters, the last time it asked (-1: never)
+  std::vector<GoalEvent> goal_log;       // every goal it was given, in order
   std::vector<Point2D> saved_goals;
   std::vector<std::pair<Point2D, double>> blacklist;  // point, time
   std::vector<Point2D> goals_issued;

@@ -2,8 +2,9 @@
 // its own camera, wheel odometry as the motion prior), the Executor deciding for the ground
 // robots on their SLAM estimates, the UAV flying a lawnmower pattern. Lockstep and
 // deterministic for a given world, method and seed. Ground truth is read only for metrics.
-// Writes into the output folder: timeseries.csv, map.png (merged map, trajectories, goals),
-// summary.json. Plain C++: the plugins are created by the caller (pluginlib or directly).
+// Writes into the output folder: timeseries.csv, goals.csv, map.png (merged map, trajectories,
+// goals) and, last, summary.json. Every file is written under a temporary name and renamed when
+// complete, so a folder with summary.json holds a finished run. Plain C++: the plugins are created by the caller (pluginlib or directly).
 #pragma once
 
 #include <functional>
@@ -54,6 +55,15 @@ struct AgentSummary {
   double ate_rmse_m = 0, dopt_final = 0, distance_m = 0;
   int relocalizations = 0, lost_events = 0, loop_closures = 0, keyframes = 0;
   int goals_issued = 0, goals_reached = 0, goals_failed = 0;
+  long frontiers_detected = 0, frontiers_after_filter = 0;  // summed over decision cycles
+  std::vector<GoalEvent> goals;  // every goal given (exploration and re-localization), common frame
+};
+
+// Sim time (s) at which a coverage first reached 50, 90 and 99 % (checked every decision
+// cycle); negative when it never did.
+struct CoverageTimes {
+  double t50 = -1, t90 = -1, t99 = -1;
+  void update(double t, double pct);
 };
 
 struct Summary {
@@ -72,6 +82,7 @@ struct Summary {
   // cycles, rendering the cameras and lasers, the control steps (path following, re-planning,
   // the laser layer), and the rest (physics, metrics, progress)
   double wall_slam_s = 0, wall_decisions_s = 0, wall_cameras_s = 0, wall_control_s = 0, wall_other_s = 0;
+  CoverageTimes time_to_coverage, time_to_coverage_ground;  // all agents, ground robots
   double mse = 0, ssim = 0, ncc = 0, cs = 0;
   double peak_rss_mb = 0;
   std::vector<AgentSummary> agents;
