@@ -174,7 +174,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} acslam_sim acslam_core ${OpenCV_LIBS} gtest_main)
   endforeach()
   # Through pluginlib (needs the package environment, no master) and through the CLI binary.
-  foreach(t test_plugin_conformance test_cli test_ros_conversions)
+  foreach(t test_plugin_conformance test_cli test_campaign test_ros_conversions)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS}
                                ACSLAM_CLI="$<TARGET_FILE:acslam_cli>" ACSLAM_SIM_CLI="$<TARGET_FILE:acslam_sim_cli>"

@@ -44,6 +44,11 @@ inline void writeFile(const std::string& path, const std::string& text) {
   out << text;
 }
 
+inline std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 // The catalog of this package's plugin descriptions, read directly (no pluginlib).
 inline acslam::PluginCatalog packageCatalog() {
   std::vector<std::string> files;

@@ -14,6 +14,7 @@
 #include "acslam/errors.h"
 #include "acslam/report.h"
 #include "acslam/fs_utils.h"
+#include "acslam/map_io.h"
 #include "acslam/map_tools.h"
 #include "acslam/metrics/map_quality.h"
 #include "acslam/sim/geometry.h"
@@ -566,6 +567,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
       if (!cv::imencode(".png", img, png)) throw Error("cannot encode " + opt.out + "/map.png");
       writeFileAtomic(opt.out + "/map.png", std::string(png.begin(), png.end()));
     }
+    if (!executor.teamMap().empty()) saveMap(executor.teamMap(), opt.out + "/merged_map");  // map_server files, common frame
     std::ostringstream goals;
     goals << "robot,t_issued,x,y,mode,t_end,outcome,reason\n" << std::fixed << std::setprecision(2);
     for (const auto& a : sm.agents)
