@@ -1,6 +1,7 @@
 // The command-line tool: the frontier demo end to end, `plugins`, and bad input (one-line
 // error, non-zero exit, never a crash).
 #include <algorithm>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -179,4 +180,49 @@ TEST(ExperimentCli, ShortRunWritesTheSummaryAndBadInputIsRejected) {
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r.out, "nosuch: missing timeseries.csv")) << r.out;
   EXPECT_FALSE(fileExists(dir + "/figure2.png"));
+}
+
+// Same world, method and seed: byte-identical results apart from the wall-clock fields; another
+// seed: different results (so the comparison can tell).
+TEST(ExperimentCli, SameSeedGivesByteIdenticalResults) {
+  const std::string exp = ACSLAM_EXPERIMENT_CLI;
+  const std::string dir = makeTempDir();
+  auto run = [&](const std::string& world, const std::string& method, int seed, const std::string& out) {
+    const auto r = runCommand(exp + " --world " + sourceDir() + "/worlds/" + world + ".yaml --method " + method +
+                              " --duration 40 --seed " + std::to_string(seed) + " --out " + dir + "/" + out);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+  };
+  // summary.json without its wall-clock lines; timeseries.csv without its wall_s column
+  auto summary = [&](const std::string& out) {
+    std::istringstream in(readFile(dir + "/" + out + "/summary.json"));
+    std::string line, kept;
+    while (std::getline(in, line)) {
+      bool wall = false;
+      for (const char* k : {"\"wall_s\"", "\"rtf\"", "\"decision_cycle_ms", "\"wall_breakdown_s\"", "\"peak_rss_mb\""})
+        wall = wall || has(line, k);
+      if (!wall) kept += line + "\n";
+    }
+    return kept;
+  };
+  auto series = [&](const std::string& out) {
+    std::istringstream in(readFile(dir + "/" + out + "/timeseries.csv"));
+    std::string line, kept;
+    while (std::getline(in, line)) {
+      const auto a = line.find(','), b = line.find(',', a + 1);
+      kept += line.substr(0, a) + line.substr(b) + "\n";
+    }
+    return kept;
+  };
+  for (const auto& [world, method] : std::vector<std::pair<std::string, std::string>>{{"two_rooms", "ours"}, {"house", "mexp"}}) {
+    run(world, method, 5, world + "_a");
+    run(world, method, 5, world + "_b");
+    run(world, method, 6, world + "_c");
+    const std::string a = summary(world + "_a");
+    ASSERT_TRUE(has(a, "\"coverage_pct\"")) << a;
+    EXPECT_EQ(a, summary(world + "_b")) << world;
+    EXPECT_EQ(series(world + "_a"), series(world + "_b")) << world;
+    EXPECT_EQ(readFile(dir + "/" + world + "_a/goals.csv"), readFile(dir + "/" + world + "_b/goals.csv")) << world;
+    EXPECT_EQ(readFile(dir + "/" + world + "_a/merged_map.pgm"), readFile(dir + "/" + world + "_b/merged_map.pgm")) << world;
+    EXPECT_NE(series(world + "_a"), series(world + "_c")) << world << ": the seed changes nothing";
+  }
 }
