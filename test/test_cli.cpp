@@ -1,9 +1,11 @@
 // The command-line tool: the frontier demo end to end, `plugins`, and bad input (one-line
 // error, non-zero exit, never a crash).
 #include <algorithm>
+#include <map>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "test_helpers.h"
 
@@ -225,4 +227,82 @@ TEST(ExperimentCli, SameSeedGivesByteIdenticalResults) {
     EXPECT_EQ(readFile(dir + "/" + world + "_a/merged_map.pgm"), readFile(dir + "/" + world + "_b/merged_map.pgm")) << world;
     EXPECT_NE(series(world + "_a"), series(world + "_c")) << world << ": the seed changes nothing";
   }
+}
+
+namespace {
+
+// timeseries.csv as columns by name
+std::map<std::string, std::vector<std::string>> readCsv(const std::string& path) {
+  std::istringstream in(readFile(path));
+  std::string line;
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<std::string>> cols;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    return f;
+  };
+  if (std::getline(in, line)) names = split(line);
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    for (std::size_t k = 0; k < names.size() && k < f.size(); ++k) cols[names[k]].push_back(f[k]);
+  }
+  return cols;
+}
+
+}  // namespace
+
+// Each injected fault is survived: the run ends normally and the counters show the fault.
+TEST(ExperimentCli, InjectedFaultsAreSurvived) {
+  const std::string exp = ACSLAM_EXPERIMENT_CLI;
+  const std::string dir = makeTempDir();
+  const std::string world = sourceDir() + "/worlds/two_rooms.yaml";
+  auto run = [&](const std::string& name, const std::string& faults) {
+    writeFile(dir + "/" + name + ".yaml", "faults:\n  - " + faults + "\n");
+    const auto r = runCommand(exp + " --world " + world + " --duration 90 --seed 2 --faults " + dir + "/" + name +
+                              ".yaml --out " + dir + "/" + name);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    return readCsv(dir + "/" + name + "/timeseries.csv");
+  };
+  auto num = [](const std::string& s) { return std::stod(s); };
+  // camera blackout of robot_0 for 20 - 30 s: LOST inside the window, a re-localization, tracking again after
+  auto ts = run("blackout", "{type: camera_blackout, agent: robot_0, start: 20, duration: 10}");
+  ASSERT_GT(ts["t"].size(), 12u);
+  std::size_t in_window = 0, at20 = 0, ok_after = 0;
+  for (std::size_t k = 0; k < ts["t"].size(); ++k) {
+    const double t = num(ts["t"][k]);
+    if (t == 20.0) at20 = k;
+    if (t > 20.0 && t < 30.0) {
+      ++in_window;
+      EXPECT_EQ(ts["robot_0_slam"][k], "lost") << "t = " << t;
+    }
+    if (t > 30.0 && t <= 60.0 && ts["robot_0_slam"][k] == "ok") ++ok_after;
+  }
+  EXPECT_GT(in_window, 0u);
+  EXPECT_GT(ok_after, 0u) << "SLAM never tracked again after the blackout";
+  const std::size_t at40 = at20 + 4;
+  EXPECT_GT(num(ts["robot_0_lost_events"][at40]), num(ts["robot_0_lost_events"][at20]));
+  EXPECT_GT(num(ts["robot_0_relocalizations"][at40]), num(ts["robot_0_relocalizations"][at20]));
+  const std::string s = readFile(dir + "/blackout/summary.json");
+  EXPECT_TRUE(has(s, "\"faults\": [{\"type\": \"camera_blackout\", \"agent\": \"robot_0\"")) << s;
+
+  // robot_1 stops responding at 10 s: it stays put, its goals fail, robot_0 explores on
+  ts = run("unresponsive", "{type: unresponsive, agent: robot_1, start: 10, duration: 1000}");
+  const YAML::Node u = YAML::LoadFile(dir + "/unresponsive/summary.json");
+  EXPECT_GT(num(ts["coverage_ground_pct"].back()), 90.0);
+  EXPECT_GE(u["goals_failed"]["robot_1"].as<int>(), 1);
+  EXPECT_LT(u["distance_m"]["robot_1"].as<double>(), 0.6);
+  EXPECT_GT(u["distance_m"]["robot_0"].as<double>(), 10.0);
+
+  // wheel slip on robot_0 for 5 - 25 s: the SLAM keeps the trajectory bounded, exploration goes on
+  ts = run("slip", "{type: wheel_slip, agent: robot_0, start: 5, duration: 20, slip: 0.5}");
+  EXPECT_GT(num(ts["coverage_ground_pct"].back()), 90.0);
+  EXPECT_LT(YAML::LoadFile(dir + "/slip/summary.json")["ate_rmse_m"]["robot_0"].as<double>(), 0.3);
+  // a bad faults file is an error before the run: exit 2, the key named
+  writeFile(dir + "/bad.yaml", "faults:\n  - {type: unresponsive, agent: robot_9, start: 1, duration: 1}\n");
+  const auto r = runCommand(exp + " --world " + world + " --duration 5 --faults " + dir + "/bad.yaml --out " + dir + "/bad");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_TRUE(has(r.out, "faults[0].agent' = 'robot_9'")) << r.out;
 }

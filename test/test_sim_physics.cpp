@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <opencv2/core.hpp>
+
 #include "acslam/sim/simulator.h"
 #include "sim_helpers.h"
 
@@ -172,4 +174,82 @@ TEST(Determinism, SameSeedSameTrajectoriesAndImages) {
   EXPECT_EQ(oa.x, ob.x);
   EXPECT_NE(oa.x, oc.x);  // another seed, other odometry noise and other wander choices
   EXPECT_GT(std::hypot(a.back().x - a.front().x, a.back().y - a.front().y), 0.3) << "the robot did not move";
+}
+
+TEST(Faults, WheelSlipUnresponsiveAndCameraBlackout) {
+  const auto w = worldFrom(room("  - {name: a, pose: [1.0, 1.5, 0.0]}\n  - {name: b, pose: [1.0, 3.5, 0.0]}\n",
+                                "odometry_noise: {per_m: 0.0, per_rad: 0.0}\n"
+                                "faults:\n"
+                                "  - {type: wheel_slip, agent: a, start: 0, duration: 4, slip: 0.5}\n"
+                                "  - {type: unresponsive, agent: b, start: 0, duration: 3}\n"));
+  Simulator sim(*w);
+  sim.setFaults({});  // keeps the world's own faults
+  ASSERT_EQ(sim.faults().size(), 2u);
+  std::vector<int> frames(2, 0);
+  int black = 0;
+  sim.onCamera([&](std::size_t i, const CameraFrame& f) {
+    ++frames[i];
+    black += cv::countNonZero(f.intensity) == 0 && cv::countNonZero(f.depth) == 0;
+  });
+  for (int k = 0; k < 400; ++k) {  // 4 s at 0.25 m/s
+    sim.setCommand(0, 0.25, 0.0);
+    sim.setCommand(1, 0.25, 0.0);
+    sim.step();
+  }
+  // a: the body covered half of the commanded 1 m, the wheel odometry reports all of it
+  EXPECT_NEAR(sim.truth(0).x - 1.0, 0.5, 0.03);
+  EXPECT_NEAR(sim.odometryDistance(0), 1.0, 0.06);
+  // b: stood still and delivered nothing for 3 s, then drove for 1 s
+  EXPECT_NEAR(sim.truth(1).x - 1.0, 0.25, 0.03);
+  EXPECT_GT(frames[0], 30);
+  EXPECT_LE(frames[1], 11);
+  EXPECT_EQ(black, 0);
+  // a camera blackout on a for 1 s: black frames without depth, then images again
+  Fault blackout;
+  blackout.type = Fault::Type::CameraBlackout;
+  blackout.agent = "a";
+  blackout.agent_index = 0;
+  blackout.start = sim.time();
+  blackout.duration = 1.0;
+  sim.setFaults({blackout});
+  EXPECT_TRUE(sim.faultActive(0, Fault::Type::CameraBlackout));
+  frames = {0, 0};
+  sim.runFor(1.0);
+  EXPECT_GT(black, 5);
+  EXPECT_EQ(black, frames[0]);
+  const int black_in_window = black;
+  sim.runFor(1.0);
+  EXPECT_EQ(black, black_in_window);  // no black frame after the window
+  EXPECT_GT(frames[0], black + 5);
+}
+
+TEST(Faults, BadFaultsNameTheKeyAndValue) {
+  const std::string robots = "  - {name: a, pose: [1.0, 1.5, 0.0]}\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"  - {type: meltdown, agent: a, start: 0, duration: 1}\n", "faults[0].type' = 'meltdown' is not one of"},
+      {"  - {type: wheel_slip, agent: zz, start: 0, duration: 1}\n", "faults[0].agent' = 'zz' is not a robot of the world (a)"},
+      {"  - {type: camera_blackout, agent: a, start: 0, duration: 1, slip: 0.2}\n", "faults[0].slip' = '0.2' is only accepted"},
+      {"  - {type: camera_blackout, agent: a, duration: 1}\n", "missing key 'faults[0].start'"},
+      {"  - {type: wheel_slip, agent: a, start: 0, duration: 1, slip: 1.5}\n", "faults[0].slip' = '1.5' is out of range"},
+      {"  - {type: unresponsive, agent: a, start: 0, duration: 1, when: 3}\n", "unknown key 'faults[0].when'"}};
+  for (const auto& [fault, needle] : cases) {
+    const std::string e = worldError(room(robots, "faults:\n" + fault));
+    EXPECT_NE(e.find(needle), std::string::npos) << needle << "\n" << e;
+  }
+  // a faults file
+  const std::string dir = makeTempDir();
+  writeFile(dir + "/f.yaml", "faults:\n  - {type: unresponsive, agent: b, start: 1, duration: 2}\n");
+  const auto w = worldFrom(room(robots));
+  try {
+    loadFaults(dir + "/f.yaml", w->spec.robots);
+    ADD_FAILURE() << "unknown agent accepted";
+  } catch (const WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("faults " + dir + "/f.yaml: line 2"), std::string::npos) << e.what();
+  }
+  writeFile(dir + "/g.yaml", "faults:\n  - {type: unresponsive, agent: a, start: 1, duration: 2}\n");
+  const auto f = loadFaults(dir + "/g.yaml", w->spec.robots);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0].type, Fault::Type::Unresponsive);
+  EXPECT_DOUBLE_EQ(f[0].start + f[0].duration, 3.0);
+  EXPECT_THROW(loadFaults(dir + "/none.yaml", w->spec.robots), WorldError);
 }

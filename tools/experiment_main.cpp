@@ -21,8 +21,9 @@ struct UsageError : acslam::Error {
 
 const char* kUsage =
     "usage: acslam_experiment --world W.yaml [--method NAME|FILE] [--seed N] [--duration S] [--out DIR] [--no-images]\n"
-    "                         [--bench]\n"
+    "                         [--faults FAULTS.yaml] [--bench]\n"
     "  method: a preset of config/methods (ours, mexp, dcm) or a YAML file (default ours)\n"
+    "  --faults: inject faults (camera_blackout, wheel_slip, unresponsive) into the simulator\n"
     "  --bench: end with a line BENCH {json} (rtf, coverage, decision cycle per stage, peak RSS)\n";
 
 bool g_bench = false;
@@ -59,6 +60,7 @@ acslam::ExperimentRequest parse(const std::vector<std::string>& a) {
     if (a[i - 1] == "--world") r.world = v;
     else if (a[i - 1] == "--method") r.method = v;
     else if (a[i - 1] == "--out") r.out = v;
+    else if (a[i - 1] == "--faults") r.faults = v;
     else if (a[i - 1] == "--duration") {
       r.duration = number("--duration", v);
       if (!(r.duration > 0)) throw UsageError("--duration '" + v + "' must be > 0");

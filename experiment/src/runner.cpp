@@ -292,6 +292,15 @@ std::string Summary::toJson() const {
     o << "]";
   }
   o << "\n  }" << std::setprecision(4);
+  o << ",\n  \"faults\": [";
+  for (std::size_t k = 0; k < faults.size(); ++k) {
+    const sim::Fault& f = faults[k];
+    o << (k ? ", " : "") << "{\"type\": \"" << toString(f.type) << "\", \"agent\": \"" << jsonEscape(f.agent)
+      << "\", \"start\": " << f.start << ", \"duration\": " << f.duration;
+    if (f.type == sim::Fault::Type::WheelSlip) o << ", \"slip\": " << f.slip;
+    o << "}";
+  }
+  o << "]";
   o << ",\n  \"map_quality\": {\"mse\": " << mse << ", \"ssim\": " << ssim << ", \"ncc\": " << ncc << ", \"cs\": " << cs
     << "},\n  \"peak_rss_mb\": " << peak_rss_mb << "\n}\n";
   return o.str();
@@ -305,6 +314,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     if (r.type == AgentType::Uav) r.camera.max_range = 8.0;  // from 5 m the floor is beyond 5 m
   }
   sim::Simulator simulator(*world, {0.01, opt.seed});
+  if (!opt.faults.empty()) simulator.setFaults(sim::loadFaults(opt.faults, world->spec.robots));
   const std::size_t n = simulator.agents();
   std::size_t first_ground = n;
   for (std::size_t i = 0; i < n; ++i)
@@ -392,7 +402,8 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     csv << "t,wall_s,coverage_pct,coverage_ground_pct,iou_area_m2,frontiers_detected_total,frontiers_after_filter_total";
     for (const auto& a : team) {
       if (a.is_uav) continue;
-      csv << "," << a.name << "_mode," << a.name << "_relocalizations," << a.name << "_lost_events," << a.name << "_dopt";
+      csv << "," << a.name << "_mode," << a.name << "_slam," << a.name << "_relocalizations," << a.name << "_lost_events,"
+          << a.name << "_dopt";
       // frontiers of its last decision cycle: detected, after each local filter, after the server's
       csv << "," << a.name << "_frontiers_detected";
       for (const FrontierFilter* f : plugins.filters) csv << "," << a.name << "_after_" << f->id();
@@ -450,7 +461,9 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
         for (std::size_t i = 0; i < n; ++i) {
           if (team[i].is_uav) continue;
           const auto& r = executor.record(i);
-          csv << "," << toString(r.mode) << "," << r.relocalizations << "," << slam[i]->tracker().lostEvents() << ","
+          const SlamState ss = slam[i]->tracker().state();
+          csv << "," << toString(r.mode) << "," << (ss == SlamState::Ok ? "ok" : ss == SlamState::Lost ? "lost" : "init") << ","
+              << r.relocalizations << "," << slam[i]->tracker().lostEvents() << ","
               << std::setprecision(8) << slam[i]->dOptimality() << std::setprecision(2);
           csv << "," << r.detected.size();
           for (std::size_t k = 0; k < plugins.filters.size(); ++k)
@@ -540,6 +553,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     sm.agents.push_back(a);
   }
   sm.peak_rss_mb = peakRssMb();
+  sm.faults = simulator.faults();
 
   if (!opt.out.empty()) {
     if (opt.images && !executor.teamMap().empty()) {

@@ -71,6 +71,7 @@ experiment::Summary runExperiment(const ExperimentRequest& rq, std::ostream& pro
   o.duration = rq.duration;
   o.out = rq.out;
   o.images = rq.images;
+  o.faults = rq.faults;
   o.on_cycle = rq.on_cycle;
   progress << "method " << rq.method << " (" << file << "): ";
   for (std::size_t i = 0; i < loaded.summary.size(); ++i) progress << (i ? ", " : "") << loaded.summary[i];

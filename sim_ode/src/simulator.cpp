@@ -19,7 +19,7 @@ long periodSteps(double rate_hz, double step) { return std::max(1L, std::lround(
 }  // namespace
 
 Simulator::Simulator(const World& world, SimConfig config)
-    : world_(world), config_(config), robots_(world.spec.robots),
+    : world_(world), config_(config), faults_(world.spec.faults), robots_(world.spec.robots),
       physics_(std::make_unique<Physics>(*world.geometry, world.spec.robots, config.step)),
       renderer_(*world.geometry) {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
@@ -34,7 +34,38 @@ Simulator::Simulator(const World& world, SimConfig config)
   }
 }
 
+void Simulator::setFaults(std::vector<Fault> faults) {
+  faults_ = world_.spec.faults;
+  faults_.insert(faults_.end(), faults.begin(), faults.end());
+}
+
+bool Simulator::faultActive(std::size_t agent, Fault::Type type) const {
+  for (const Fault& f : faults_)
+    if (f.agent_index == agent && f.type == type && f.active(time_)) return true;
+  return false;
+}
+
+double Simulator::slipFactor(std::size_t agent) const {
+  double k = 1.0;
+  for (const Fault& f : faults_)
+    if (f.agent_index == agent && f.type == Fault::Type::WheelSlip && f.active(time_)) k = std::min(k, 1.0 - f.slip);
+  return k;
+}
+
+void Simulator::setCommand(std::size_t agent, double v, double w) {
+  if (faultActive(agent, Fault::Type::Unresponsive)) v = w = 0.0;  // its drivers no longer take commands
+  const double k = slipFactor(agent);
+  physics_->setCommand(agent, k * v, k * w);
+}
+
+void Simulator::setWaypoint(std::size_t agent, double x, double y, double speed) {
+  if (faultActive(agent, Fault::Type::Unresponsive)) return;
+  physics_->setWaypoint(agent, x, y, speed);
+}
+
 void Simulator::step() {
+  for (const Fault& f : faults_)  // an agent that stops responding halts where it is
+    if (f.type == Fault::Type::Unresponsive && f.active(time_)) physics_->setCommand(f.agent_index, 0.0, 0.0);
   physics_->advance();
   ++step_count_;
   time_ = step_count_ * config_.step;
@@ -55,22 +86,25 @@ void Simulator::step() {
       const double dn = d + noise.per_m * std::sqrt(std::fabs(d)) * n01(rng_[i]);
       const double ln = lat + noise.per_m * std::sqrt(std::fabs(lat)) * n01(rng_[i]);
       const double thn = dth + noise.per_rad * std::sqrt(std::fabs(dth)) * n01(rng_[i]);
+      // wheel slip: the wheels turned as commanded, the body moved 1 - slip of it
+      const double wheels = 1.0 / slipFactor(i);
       // The body moves along its heading at the start of the step (the velocity is set then),
       // so integrate the translation with the previous heading, then the rotation.
       Pose2D& o = odom_[i];
-      o.x += dn * std::cos(o.yaw) - ln * std::sin(o.yaw);
-      o.y += dn * std::sin(o.yaw) + ln * std::cos(o.yaw);
-      o.yaw = wrap(o.yaw + thn);
-      odom_dist_[i] += std::hypot(dn, ln);
+      o.x += wheels * (dn * std::cos(o.yaw) - ln * std::sin(o.yaw));
+      o.y += wheels * (dn * std::sin(o.yaw) + ln * std::cos(o.yaw));
+      o.yaw = wrap(o.yaw + wheels * thn);
+      odom_dist_[i] += wheels * std::hypot(dn, ln);
     }
     last_[i] = s;
     if (step_count_ % 10 == 0) traj_[i].push_back({time_, s.x, s.y, s.yaw});
-    if (camera_cb_ && step_count_ >= next_camera_[i]) {
+    const bool responsive = !faultActive(i, Fault::Type::Unresponsive);
+    if (camera_cb_ && responsive && step_count_ >= next_camera_[i]) {
       next_camera_[i] = step_count_ + periodSteps(robots_[i].camera.rate_hz, config_.step);
       renderCamera(i, &frame_);
       camera_cb_(i, frame_);
     }
-    if (scan_cb_ && robots_[i].laser.enabled && step_count_ >= next_scan_[i]) {
+    if (scan_cb_ && responsive && robots_[i].laser.enabled && step_count_ >= next_scan_[i]) {
       next_scan_[i] = step_count_ + periodSteps(robots_[i].laser.rate_hz, config_.step);
       renderScan(i, &scan_);
       scan_cb_(i, scan_);
@@ -98,7 +132,14 @@ CameraPose Simulator::cameraPose(std::size_t i) const {
 void Simulator::renderCamera(std::size_t i, CameraFrame* out) {
   const auto t0 = std::chrono::steady_clock::now();
   const CameraSpec& spec = robots_.at(i).camera;
-  renderer_.render(spec, cameraPose(i), out);
+  if (faultActive(i, Fault::Type::CameraBlackout)) {  // black frames, no depth
+    out->intensity.create(spec.height, spec.width, CV_8UC1);
+    out->intensity.setTo(0);
+    out->depth.create(spec.height, spec.width, CV_32FC1);
+    out->depth.setTo(0.0f);
+  } else {
+    renderer_.render(spec, cameraPose(i), out);
+  }
   if (spec.depth_noise > 0.0) {
     std::normal_distribution<float> n01(0.0f, 1.0f);
     const float k = static_cast<float>(spec.depth_noise);

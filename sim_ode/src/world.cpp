@@ -44,8 +44,8 @@ std::string join(const std::vector<std::string>& v) {
 class Reader {
  public:
   Reader(const std::string& file, const YAML::Node& node, const std::string& path,
-         std::vector<std::string> accepted)
-      : file_(file), node_(node), path_(path), accepted_(std::move(accepted)) {
+         std::vector<std::string> accepted, const std::string& kind = "world")
+      : file_(kind + " " + file), node_(node), path_(path), accepted_(std::move(accepted)) {
     if (!node_.IsMap()) fail(path_.empty() ? "the world" : path_, node_, "must be a mapping");
     std::set<std::string> seen;
     for (const auto& kv : node_) {
@@ -54,7 +54,7 @@ class Reader {
       bool ok = false;
       for (const auto& a : accepted_) ok |= a == k;
       if (!ok)
-        throw WorldError("world " + file_ + ": line " + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" +
+        throw WorldError(file_ + ": line " + std::to_string(kv.first.Mark().line + 1) + ": unknown key '" +
                          key(k) + "'; accepted keys" + (path_.empty() ? "" : " of " + path_) + ": " + join(accepted_));
     }
   }
@@ -65,14 +65,14 @@ class Reader {
 
   [[noreturn]] void fail(const std::string& k, const YAML::Node& v, const std::string& why) const {
     const int line = v && v.Mark().line >= 0 ? v.Mark().line + 1 : 0;
-    throw WorldError("world " + file_ + (line ? ": line " + std::to_string(line) : std::string()) + ": key '" + k +
+    throw WorldError(file_ + (line ? ": line " + std::to_string(line) : std::string()) + ": key '" + k +
                      "' = " + show(v) + " " + why);
   }
 
   double number(const std::string& k, double def, double lo, double hi, bool required = false) const {
     const YAML::Node v = node_[k];
     if (!v) {
-      if (required) throw WorldError("world " + file_ + ": missing key '" + key(k) + "'");
+      if (required) throw WorldError(file_ + ": missing key '" + key(k) + "'");
       return def;
     }
     double x = 0;
@@ -100,7 +100,7 @@ class Reader {
   std::string text(const std::string& k, const std::string& def, bool required = false) const {
     const YAML::Node v = node_[k];
     if (!v) {
-      if (required) throw WorldError("world " + file_ + ": missing key '" + key(k) + "'");
+      if (required) throw WorldError(file_ + ": missing key '" + key(k) + "'");
       return def;
     }
     if (!v.IsScalar() || v.Scalar().empty()) fail(key(k), v, "is not a non-empty string");
@@ -110,7 +110,7 @@ class Reader {
   std::vector<double> vec(const std::string& k, std::size_t n, bool required) const {
     const YAML::Node v = node_[k];
     if (!v) {
-      if (required) throw WorldError("world " + file_ + ": missing key '" + key(k) + "'");
+      if (required) throw WorldError(file_ + ": missing key '" + key(k) + "'");
       return {};
     }
     if (!v.IsSequence() || v.size() != n) fail(key(k), v, "must be a list of " + std::to_string(n) + " numbers");
@@ -174,6 +174,49 @@ LaserSpec readLaser(const std::string& file, const YAML::Node& n, const std::str
 
 }  // namespace
 
+static std::vector<Fault> readFaults(const std::string& file, const YAML::Node& list, const std::vector<RobotSpec>& robots,
+                              const std::string& kind) {
+  if (!list.IsSequence()) Reader(file, YAML::Node(YAML::NodeType::Map), "", {}, kind).fail("faults", list, "must be a list of faults");
+  std::vector<Fault> faults;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "faults[" + std::to_string(i) + "]";
+    Reader f(file, list[i], path, {"type", "agent", "start", "duration", "slip"}, kind);
+    Fault fault;
+    const std::string type = f.text("type", "", true);
+    if (type == "camera_blackout") fault.type = Fault::Type::CameraBlackout;
+    else if (type == "wheel_slip") fault.type = Fault::Type::WheelSlip;
+    else if (type == "unresponsive") fault.type = Fault::Type::Unresponsive;
+    else f.fail(path + ".type", list[i]["type"], "is not one of camera_blackout, wheel_slip, unresponsive");
+    fault.agent = f.text("agent", "", true);
+    bool found = false;
+    for (std::size_t k = 0; k < robots.size() && !found; ++k)
+      if (robots[k].name == fault.agent) {
+        fault.agent_index = k;
+        found = true;
+      }
+    if (!found) {
+      std::string names;
+      for (const auto& rb : robots) names += (names.empty() ? "" : ", ") + rb.name;
+      f.fail(path + ".agent", list[i]["agent"], "is not a robot of the world (" + names + ")");
+    }
+    fault.start = f.number("start", 0.0, 0.0, 1e9, true);
+    fault.duration = f.number("duration", 0.0, 1e-3, 1e9, true);
+    if (f.has("slip") && fault.type != Fault::Type::WheelSlip) f.fail(path + ".slip", list[i]["slip"], "is only accepted for type wheel_slip");
+    fault.slip = f.number("slip", 0.5, 0.0, 0.95);
+    faults.push_back(fault);
+  }
+  return faults;
+}
+
+const char* toString(Fault::Type t) {
+  switch (t) {
+    case Fault::Type::CameraBlackout: return "camera_blackout";
+    case Fault::Type::WheelSlip: return "wheel_slip";
+    case Fault::Type::Unresponsive: return "unresponsive";
+  }
+  return "?";
+}
+
 WorldSpec parseWorld(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
@@ -184,7 +227,7 @@ WorldSpec parseWorld(const std::string& text, const std::string& file) {
   if (!root || root.IsNull()) throw WorldError("world " + file + ": the file is empty");
   Reader r(file, root, "",
            {"name", "description", "map", "wall_height", "texture", "floor_texture", "resolution", "odometry_noise",
-            "camera", "boxes", "robots"});
+            "camera", "boxes", "robots", "faults"});
   WorldSpec w;
   w.file = file;
   w.name = r.text("name", "", true);
@@ -262,7 +305,25 @@ WorldSpec parseWorld(const std::string& text, const std::string& file) {
     if (rb.has("laser")) rs.laser = readLaser(file, robots[i]["laser"], path + ".laser", rs.laser);
     w.robots.push_back(rs);
   }
+  if (r.has("faults")) w.faults = readFaults(file, r.get("faults"), w.robots, "world");
   return w;
+}
+
+std::vector<Fault> loadFaults(const std::string& path, const std::vector<RobotSpec>& robots) {
+  std::ifstream in(path);
+  if (!in) throw WorldError("faults " + path + ": cannot open file (missing or unreadable)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(ss.str());
+  } catch (const YAML::ParserException& e) {
+    throw WorldError("faults " + path + ": line " + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (!root || root.IsNull()) throw WorldError("faults " + path + ": the file is empty");
+  Reader r(path, root, "", {"faults"}, "faults");
+  if (!r.has("faults")) throw WorldError("faults " + path + ": missing key 'faults' (a list of faults)");
+  return readFaults(path, r.get("faults"), robots, "faults");
 }
 
 WorldSpec loadWorld(const std::string& path) {

@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "acslam/exploration/executor.h"
+#include "acslam/sim/world.h"
 
 namespace acslam {
 namespace experiment {
@@ -44,6 +45,7 @@ struct Options {
   double duration = 900.0;  // s of sim time
   std::string out;          // output folder (created)
   bool images = true;
+  std::string faults;       // optional faults file injected into the simulator (see sim::Fault)
   int progress_steps = 10;  // progress lines over the run
   // Called after every decision cycle (sim time, executor), e.g. to publish maps.
   std::function<void(double, const Executor&)> on_cycle;
@@ -86,6 +88,7 @@ struct Summary {
   double mse = 0, ssim = 0, ncc = 0, cs = 0;
   double peak_rss_mb = 0;
   std::vector<AgentSummary> agents;
+  std::vector<sim::Fault> faults;  // injected (world file and faults file)
   std::string toJson() const;
   // The benchmark line's JSON: rtf, coverage, decision cycle per stage, peak RSS, wall split.
   std::string benchJson() const;

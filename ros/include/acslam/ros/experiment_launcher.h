@@ -18,6 +18,7 @@ struct ExperimentRequest {
   double duration = 900.0;
   std::string out;
   bool images = true;
+  std::string faults;   // optional faults file (sim::loadFaults)
   std::function<void(double, const Executor&)> on_cycle;  // optional
 };
 

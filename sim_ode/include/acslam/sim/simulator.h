@@ -39,9 +39,16 @@ class Simulator {
   std::size_t agents() const { return robots_.size(); }
   const RobotSpec& robot(std::size_t i) const { return robots_.at(i); }
   const World& world() const { return world_; }
+  // Faults in effect (the world's `faults:` plus these); replaces earlier ones given here.
+  void setFaults(std::vector<Fault> faults);
+  const std::vector<Fault>& faults() const { return faults_; }
+  // Is a fault of this type active for the agent now?
+  bool faultActive(std::size_t agent, Fault::Type type) const;
 
-  void setCommand(std::size_t agent, double v, double w) { physics_->setCommand(agent, v, w); }
-  void setWaypoint(std::size_t agent, double x, double y, double speed) { physics_->setWaypoint(agent, x, y, speed); }
+  // Velocity command (cmd_vel semantics) / UAV waypoint; ignored while the agent is unresponsive,
+  // scaled down during wheel slip (see Fault).
+  void setCommand(std::size_t agent, double v, double w);
+  void setWaypoint(std::size_t agent, double x, double y, double speed);
   bool waypointReached(std::size_t agent) const { return physics_->waypointReached(agent); }
 
   // Sensors are rendered only when a callback is set.
@@ -72,8 +79,11 @@ class Simulator {
   double scanSeconds() const { return scan_s_; }
 
  private:
+  double slipFactor(std::size_t agent) const;  // 1 - slip, or 1
+
   const World& world_;
   SimConfig config_;
+  std::vector<Fault> faults_;
   std::vector<RobotSpec> robots_;
   std::unique_ptr<Physics> physics_;
   Renderer renderer_;

@@ -94,6 +94,22 @@ struct OdometryNoise {
   double per_rad = 0.01;  // std of the heading error after 1 rad of rotation
 };
 
+// A fault injected into one agent for [start, start + duration) of sim time (world key `faults:`
+// or a faults file): camera_blackout (the RGB-D camera delivers black frames without depth),
+// wheel_slip (the body moves `slip` less than commanded while the wheel odometry reports the
+// commanded motion), unresponsive (the agent ignores commands and stops, its sensors deliver
+// nothing: a robot whose computer hangs).
+struct Fault {
+  enum class Type { CameraBlackout, WheelSlip, Unresponsive };
+  Type type = Type::CameraBlackout;
+  std::string agent;
+  std::size_t agent_index = 0;
+  double start = 0, duration = 0;
+  double slip = 0.5;
+  bool active(double t) const { return t >= start && t < start + duration; }
+};
+const char* toString(Fault::Type t);
+
 struct WorldSpec {
   std::string file;
   std::string name;
@@ -105,7 +121,12 @@ struct WorldSpec {
   OdometryNoise odometry_noise;
   std::vector<Box> boxes;
   std::vector<RobotSpec> robots;
+  std::vector<Fault> faults;
 };
+
+// Parses a faults file (a mapping with the single key `faults:`, the list of the world key of the
+// same name) against the world's robots; throws WorldError naming the file, key and value.
+std::vector<Fault> loadFaults(const std::string& path, const std::vector<RobotSpec>& robots);
 
 // Ground robots: ROSbot 2 size.
 constexpr double kGroundRobotSize = 0.2;    // footprint side (m)
