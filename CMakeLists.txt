@@ -7,6 +7,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 option(ACSLAM_WERROR "Treat warnings in project code as errors" OFF)
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target of the package (scripts/acslam
+# test --sanitize builds this in its own workspace); any UB report aborts.
+option(ACSLAM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(ACSLAM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp roslib pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs rosgraph_msgs
@@ -73,7 +80,8 @@ add_library(acslam_sim
   sim_ode/src/renderer.cpp
   sim_ode/src/simulator.cpp
   sim_ode/src/visualize.cpp
-  sim_ode/src/world.cpp)
+  sim_ode/src/world.cpp
+  sim_ode/src/world_generator.cpp)
 target_compile_options(acslam_sim PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(acslam_sim acslam_core ${ODE_LIBRARIES} ${OpenCV_LIBS})
 

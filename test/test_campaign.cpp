@@ -130,3 +130,42 @@ TEST(Campaign, SlurmScriptRunsOneTaskLocally) {
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_TRUE(has(r.out, "finished already")) << r.out;
 }
+
+TEST(Soak, FindsCrashesHangsNansStuckRobotsAndLowCoverage) {
+  const std::string dir = makeTempDir();
+  const std::string soak = "/usr/bin/python3 " + sourceDir() + "/scripts/soak.py";
+  // a real short soak: one generated world, one preset
+  auto r = runCommand(env() + soak + " --runs 1 --duration 20 --methods dcm --out " + dir + "/real");
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.out;
+  EXPECT_TRUE(has(r.out, "BENCH {\"runs\": 1, \"crashes\": 0, \"hangs\": 0, \"nans\": 0, \"stuck\": 0")) << r.out;
+  EXPECT_TRUE(fileExists(dir + "/real/worlds/random_1.yaml"));
+  EXPECT_TRUE(fileExists(dir + "/real/soak.json"));
+  // stand-ins for the experiment that crash (SIGSEGV) and hang
+  writeFile(dir + "/crash.sh", "#!/bin/sh\nkill -SEGV $$\n");
+  writeFile(dir + "/hang.sh", "#!/bin/sh\nsleep 30\n");
+  runCommand("chmod +x " + dir + "/crash.sh " + dir + "/hang.sh");
+  r = runCommand("ACSLAM_EXPERIMENT=" + dir + "/crash.sh ACSLAM_SIM_CLI=" + ACSLAM_SIM_CLI + " " + soak +
+                 " --runs 2 --duration 20 --out " + dir + "/crash");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_TRUE(has(r.out, "\"crashes\": 2")) << r.out;
+  r = runCommand("ACSLAM_EXPERIMENT=" + dir + "/hang.sh ACSLAM_SIM_CLI=" + ACSLAM_SIM_CLI + " " + soak +
+                 " --runs 1 --timeout 1 --out " + dir + "/hang");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_TRUE(has(r.out, "\"hangs\": 1")) << r.out;
+  // the checks on a hand-made run: robot_0 holds a goal without moving for 65 s; a NaN; 50 % coverage
+  const std::string run = dir + "/made";
+  runCommand("mkdir -p " + run);
+  std::string csv = "t,robot_0_mode,robot_0_true_x,robot_0_true_y,robot_1_mode,robot_1_true_x,robot_1_true_y\n";
+  for (int k = 0; k <= 14; ++k) {
+    const std::string t = std::to_string(5 * k);
+    csv += t + ",exploring,1.0,1.0," + (k % 2 ? "idle" : "exploring") + ",2.0,2.0\n";  // robot_1: idle in between
+  }
+  writeFile(run + "/timeseries.csv", csv);
+  writeFile(run + "/summary.json", "{\"coverage_ground_pct\": 50.0, \"dopt_final\": {\"robot_0\": nan}}\n");
+  r = runCommand("cd " + sourceDir() + "/scripts && /usr/bin/python3 -c \"import soak; print(soak.check('" + run + "'))\"");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "'stuck': 'robot_0 at t = 0 s'")) << r.out;
+  EXPECT_FALSE(has(r.out, "robot_1 at")) << r.out;
+  EXPECT_TRUE(has(r.out, "'nan': \"summary.json holds 'nan'\"")) << r.out;
+  EXPECT_TRUE(has(r.out, "'low_coverage': 'ground coverage 50.0 %'")) << r.out;
+}

@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "acslam/sim/geometry.h"
+#include "acslam/sim/world_generator.h"
 #include "sim_helpers.h"
 
 using namespace acslam;
@@ -172,4 +173,36 @@ TEST(WorldFile, RealMapsLoadedAsWorlds) {
   const auto wh = openWorld(wpath);
   EXPECT_NEAR(wh->free_area_m2, 234.0, 0.03 * 234.0);
   EXPECT_GT(house->geometry->maxHeight(), 2.4);
+}
+
+TEST(WorldGenerator, GeneratedWorldsOpenAreDeterministicAndConnected) {
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    const std::string text = generateWorld(seed);
+    EXPECT_EQ(text, generateWorld(seed)) << "seed " << seed;
+    EXPECT_NE(text, generateWorld(seed + 1000)) << "seed " << seed;
+    const auto w = openWorld(writeWorld(text));  // robots in free space, the schema as the issue's
+    ASSERT_EQ(w->spec.robots.size(), 3u);
+    EXPECT_EQ(w->spec.name, "random_" + std::to_string(seed));
+    const auto b = w->geometry->contentBounds();
+    const double building = (b.max_x - b.min_x) * (b.max_y - b.min_y);
+    EXPECT_GT(w->free_area_m2, 0.6 * building) << "seed " << seed << ": rooms cut off?\n" << text;
+  }
+  // without furniture and extra doors the reachable floor is every room's floor plus the doors:
+  // the spanning tree of doors joins them all
+  WorldGeneratorParams p;
+  p.max_furniture = 0;
+  p.extra_door = 0.0;
+  p.min_cols = p.max_cols = 3;
+  p.min_rows = p.max_rows = 2;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto w = openWorld(writeWorld(generateWorld(seed, p)));
+    const auto b = w->geometry->contentBounds();
+    // interior minus the walls (0.1 m: 4 outer halves, 2 inner lines across x, 1 across y), doors add back 5 x 0.1 x 1
+    const double W = b.max_x - b.min_x - 0.1, H = b.max_y - b.min_y - 0.1;
+    const double floor = (W - 0.1) * (H - 0.1) - 2 * 0.1 * (H - 0.1) - 0.1 * (W - 0.1) + 2 * 0.1 * 0.1 + 5 * 0.1 * 1.0;
+    EXPECT_NEAR(w->free_area_m2, floor, 0.04 * floor) << "seed " << seed;
+  }
+  p = WorldGeneratorParams();
+  p.door_width = 3.0;
+  EXPECT_THROW(generateWorld(1, p), std::invalid_argument);
 }

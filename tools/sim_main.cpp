@@ -24,6 +24,7 @@
 #include "acslam/mapping/grid_merge.h"
 #include "acslam/sim/slam_adapters.h"
 #include "acslam/sim/visualize.h"
+#include "acslam/sim/world_generator.h"
 #include "acslam/fs_utils.h"
 #include "acslam/slam/agent_slam.h"
 
@@ -47,6 +48,41 @@ double toDouble(const std::string& flag, const std::string& s) {
 }
 
 
+
+// gen-world --seed N [--out FILE]: a procedurally generated world (world_generator.h), checked
+// by opening it; the file (or stdout) and its free area on stderr.
+int cmdGenWorld(const std::vector<std::string>& args) {
+  uint64_t seed = 1;
+  std::string out;
+  bool have_seed = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
+    const std::string& v = args[++i];
+    if (args[i - 1] == "--seed") {
+      const double s = toDouble("--seed", v);
+      if (s < 0 || s != std::floor(s) || s > 4294967295.0) throw UsageError("--seed '" + v + "' must be an integer in [0, 4294967295]");
+      seed = static_cast<uint64_t>(s);
+      have_seed = true;
+    } else if (args[i - 1] == "--out") {
+      out = v;
+    } else {
+      throw UsageError("unknown option '" + args[i - 1] + "' (gen-world --seed N [--out FILE])");
+    }
+  }
+  if (!have_seed) throw UsageError("usage: gen-world --seed N [--out FILE]");
+  const std::string text = acslam::sim::generateWorld(seed);
+  if (out.empty()) {
+    std::cout << text;
+    return 0;
+  }
+  const auto slash = out.find_last_of('/');
+  if (slash != std::string::npos && slash > 0) acslam::makeDirectories(out.substr(0, slash), "--out");
+  acslam::writeFileAtomic(out, text);
+  const auto w = acslam::sim::openWorld(out);  // the generator's own check
+  std::cerr << "gen-world: " << out << ": " << w->spec.boxes.size() << " boxes, free area " << w->free_area_m2 << " m2"
+            << std::endl;
+  return 0;
+}
 
 int cmdWorldInfo(const std::vector<std::string>& args) {
   if (args.size() != 1) throw UsageError("usage: world-info WORLD.yaml");
@@ -443,6 +479,7 @@ int main(int argc, char** argv) {
   if (!args.empty()) args.erase(args.begin());
   try {
     if (cmd == "world-info") return cmdWorldInfo(args);
+    if (cmd == "gen-world") return cmdGenWorld(args);
     if (cmd == "run") return cmdRun(args);
     if (cmd == "bench") return cmdBench(args);
     if (cmd == "bench-slam") {
@@ -453,7 +490,7 @@ int main(int argc, char** argv) {
       if (!has_out) a.insert(a.end(), {"--out", "results/bench_slam"});
       return cmdBenchSlam(a);
     }
-    std::cerr << "usage: acslam_sim world-info WORLD.yaml | run --world W [--duration S] [--seed N] [--out DIR] | "
+    std::cerr << "usage: acslam_sim world-info WORLD.yaml | gen-world --seed N [--out FILE] | run --world W [--duration S] [--seed N] [--out DIR] | "
                  "bench --world W [--duration S] [--seed N]\n";
     return 2;
   } catch (const UsageError& e) {

@@ -403,7 +403,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     for (const auto& a : team) {
       if (a.is_uav) continue;
       csv << "," << a.name << "_mode," << a.name << "_slam," << a.name << "_relocalizations," << a.name << "_lost_events,"
-          << a.name << "_dopt";
+          << a.name << "_dopt," << a.name << "_true_x," << a.name << "_true_y";  // true position: metrics only
       // frontiers of its last decision cycle: detected, after each local filter, after the server's
       csv << "," << a.name << "_frontiers_detected";
       for (const FrontierFilter* f : plugins.filters) csv << "," << a.name << "_after_" << f->id();
@@ -465,6 +465,8 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
           csv << "," << toString(r.mode) << "," << (ss == SlamState::Ok ? "ok" : ss == SlamState::Lost ? "lost" : "init") << ","
               << r.relocalizations << "," << slam[i]->tracker().lostEvents() << ","
               << std::setprecision(8) << slam[i]->dOptimality() << std::setprecision(2);
+          const auto truth = simulator.truth(i);
+          csv << "," << truth.x << "," << truth.y;
           csv << "," << r.detected.size();
           for (std::size_t k = 0; k < plugins.filters.size(); ++k)
             csv << "," << (k < r.stage_counts.size() ? static_cast<long>(r.stage_counts[k]) : 0L);
