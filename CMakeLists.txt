@@ -42,6 +42,7 @@ add_library(acslam_core
   core/src/config.cpp
   core/src/mapping/grid_merge.cpp
   core/src/metrics/map_quality.cpp
+  core/src/metrics/oracle.cpp
   core/src/mapping/octo_mapper.cpp
   core/src/slam/agent_slam.cpp
   core/src/slam/pose_estimation.cpp
@@ -167,7 +168,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} acslam_plugin_algorithms acslam_core gtest_main)
   endforeach()
   # Simulator tests: plain gtest.
-  foreach(t test_sim_world test_sim_physics test_sim_sensors test_slam_tracking)
+  foreach(t test_sim_world test_sim_physics test_sim_sensors test_slam_tracking test_oracle)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
