@@ -1,4 +1,5 @@
-// acslam_sim: world-info, the simulator demo and the simulator benchmark (plain C++, no ROS).
+// acslam_sim: world-info, the oracle bound, the simulator demo and the simulator benchmark
+// (plain C++, no ROS).
 // Bad input is one line on stderr and exit code 2.
 
 #include <chrono>
@@ -20,6 +21,7 @@
 #include "acslam/errors.h"
 #include "acslam/report.h"
 #include "acslam/map_tools.h"
+#include "acslam/metrics/oracle.h"
 #include "acslam/sim/simulator.h"
 #include "acslam/mapping/grid_merge.h"
 #include "acslam/sim/slam_adapters.h"
@@ -73,6 +75,147 @@ int cmdWorldInfo(const std::vector<std::string>& args) {
   }
   o << "], \"load_ms\": " << std::chrono::duration<double, std::milli>(Clock::now() - t0).count() << "}";
   std::cout << o.str() << std::endl;
+  return 0;
+}
+
+// The oracle bound (acslam/metrics/oracle.h) for a world's ground robots and their camera.
+struct OracleOptions {
+  std::string world, out;
+  acslam::OracleParams params;
+};
+
+OracleOptions parseOracle(const std::vector<std::string>& args) {
+  OracleOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.rfind("--", 0) != 0) {
+      if (!o.world.empty()) throw UsageError("oracle: one world only (got '" + o.world + "' and '" + a + "')");
+      o.world = a;
+      continue;
+    }
+    if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+    const std::string& v = args[++i];
+    if (a == "--spacing") {
+      o.params.spacing = toDouble(a, v);
+      if (!(o.params.spacing > 0)) throw UsageError("--spacing '" + v + "' must be > 0 (m)");
+    } else if (a == "--headings") {
+      const double h = toDouble(a, v);
+      if (h < 1 || h != std::floor(h) || h > 360) throw UsageError("--headings '" + v + "' must be an integer in [1, 360]");
+      o.params.headings = static_cast<int>(h);
+    } else if (a == "--out") {
+      o.out = v;
+    } else {
+      throw UsageError("unknown option '" + a + "'");
+    }
+  }
+  if (o.world.empty()) throw UsageError("usage: oracle WORLD.yaml [--spacing M] [--headings N] [--out DIR]");
+  return o;
+}
+
+cv::Mat renderOracle(const acslam::GridMap& truth, const acslam::OracleResult& r) {
+  const int scale = std::max(1, 900 / std::max(truth.width(), truth.height()));
+  cv::Mat img = acslam::renderMap(truth, scale);
+  auto px = [&](const acslam::Point2D& p) {
+    acslam::Cell c = truth.worldToCellUnchecked(p);
+    return cv::Point(c.x * scale + scale / 2, (truth.height() - 1 - c.y) * scale + scale / 2);
+  };
+  for (const acslam::Cell& c : r.uncoverable)
+    cv::rectangle(img, cv::Rect(c.x * scale, (truth.height() - 1 - c.y) * scale, scale, scale), cv::Scalar(0, 0, 255),
+                  cv::FILLED);
+  const cv::Scalar colours[] = {{200, 80, 0}, {0, 150, 0}, {150, 0, 150}, {0, 140, 255}, {120, 120, 0}};
+  for (std::size_t t = 0; t < r.tours.size(); ++t) {
+    const auto& tour = r.tours[t];
+    const cv::Scalar col = colours[t % 5];
+    for (std::size_t i = 1; i < tour.path.size(); ++i) cv::line(img, px(tour.path[i - 1]), px(tour.path[i]), col, 2);
+    const cv::Point s = px(tour.start.position());
+    cv::rectangle(img, s - cv::Point(5, 5), s + cv::Point(5, 5), col, cv::FILLED);
+    for (std::size_t v : tour.stops) {
+      const auto& vp = r.viewpoints[v].pose;
+      const cv::Point p = px(vp.position());
+      const double len = 0.4 / truth.resolution() * scale;
+      cv::circle(img, p, 4, col, cv::FILLED);
+      cv::line(img, p, p + cv::Point(static_cast<int>(len * std::cos(vp.yaw)), static_cast<int>(-len * std::sin(vp.yaw))), col,
+               1);
+    }
+  }
+  return img;
+}
+
+std::string oracleJson(const std::string& world, const acslam::OracleResult& r, const std::vector<std::string>& names,
+                       const OracleOptions& o, const acslam::OracleCamera& cam, double load_s, double wall_s,
+                       bool detailed) {
+  std::ostringstream j;
+  j << std::fixed << std::setprecision(3);
+  j << "{\"world\": \"" << jsonEscape(world) << "\", \"free_area_m2\": " << r.free_area_m2 << ", \"reachable_m2\": "
+    << r.reachable_m2 << ", \"coverable_m2\": " << r.coverable_m2 << ", \"uncoverable_m2\": " << r.uncoverable_m2
+    << ", \"seen_at_start_m2\": " << r.seen_at_start_m2
+    << ", \"candidates\": " << r.candidates << ", \"viewpoints\": " << r.viewpoints.size() << ", \"t_oracle_s\": "
+    << r.t_oracle_s << ", \"t_oracle90_s\": " << r.t_oracle90_s << ", \"t_lower_bound_s\": " << r.t_lower_bound_s
+    << ", \"t_lower_bound90_s\": " << r.t_lower_bound90_s << ", \"robots\": [";
+  for (std::size_t i = 0; i < r.tours.size(); ++i) {
+    const auto& t = r.tours[i];
+    j << (i ? ", " : "") << "{\"name\": \"" << jsonEscape(names[i]) << "\", \"stops\": " << t.stops.size()
+      << ", \"length_m\": " << t.length_m << ", \"turn_rad\": " << t.turn_rad << ", \"time_s\": " << t.time_s;
+    if (detailed) {
+      j << ", \"tour\": [";
+      for (std::size_t s = 0; s < t.stops.size(); ++s)
+        j << (s ? ", " : "") << "{\"viewpoint\": " << t.stops[s] << ", \"arrival_s\": " << t.arrival_s[s] << "}";
+      j << "]";
+    }
+    j << "}";
+  }
+  j << "], \"params\": {\"spacing_m\": " << o.params.spacing << ", \"headings\": " << o.params.headings
+    << ", \"hfov_deg\": " << cam.hfov_deg << ", \"min_range_m\": " << cam.min_range << ", \"max_range_m\": "
+    << cam.max_range << ", \"v_max\": " << o.params.max_linear_speed << ", \"w_max\": " << o.params.max_angular_speed
+    << ", \"robot_radius_m\": " << o.params.robot_radius << "}";
+  if (detailed) {
+    j << ", \"viewpoint_poses\": [";
+    for (std::size_t i = 0; i < r.viewpoints.size(); ++i) {
+      const auto& v = r.viewpoints[i];
+      j << (i ? ", " : "") << "{\"x\": " << v.pose.x << ", \"y\": " << v.pose.y << ", \"yaw\": " << v.pose.yaw
+        << ", \"cells\": " << v.cells << ", \"gain\": " << v.gain << "}";
+    }
+    j << "], \"coverage\": [";
+    for (std::size_t i = 0; i < r.coverage.size(); ++i)
+      j << (i ? ", " : "") << "[" << r.coverage[i].t_s << ", " << r.coverage[i].seen_m2 << "]";
+    j << "]";
+  }
+  j << ", \"load_s\": " << load_s << ", \"wall_s\": " << wall_s << "}";
+  return j.str();
+}
+
+int cmdOracle(const std::vector<std::string>& args) {
+  OracleOptions o = parseOracle(args);
+  const auto t0 = Clock::now();
+  auto w = acslam::sim::openWorld(o.world);
+  std::vector<acslam::Pose2D> starts;
+  std::vector<std::string> names;
+  const acslam::sim::CameraSpec* cam = nullptr;
+  for (const auto& r : w->spec.robots) {
+    if (r.type != AgentType::Ground) continue;
+    if (cam && (cam->hfov_deg != r.camera.hfov_deg || cam->min_range != r.camera.min_range ||
+                cam->max_range != r.camera.max_range))
+      throw UsageError("oracle: " + o.world + ": the ground robots' cameras differ ('" + names.front() + "' and '" + r.name +
+                       "'); the oracle models one camera for the team");
+    cam = &r.camera;
+    starts.push_back(r.pose);
+    names.push_back(r.name);
+  }
+  if (!cam) throw UsageError("oracle: " + o.world + " has no ground robot");
+  const acslam::OracleCamera camera{cam->hfov_deg, cam->min_range, cam->max_range};
+  o.params.max_linear_speed = acslam::sim::kMaxLinearSpeed;
+  o.params.max_angular_speed = acslam::sim::kMaxAngularSpeed;
+  o.params.robot_radius = 0.5 * acslam::sim::kGroundRobotSize * std::sqrt(2.0);  // as the spawn check
+  const double load = std::chrono::duration<double>(Clock::now() - t0).count();
+  const acslam::OracleResult r = acslam::computeOracle(w->ground_truth, starts, camera, o.params);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();  // load + oracle
+  std::cout << oracleJson(w->spec.name, r, names, o, camera, load, wall, false) << std::endl;
+  if (!o.out.empty()) {
+    acslam::makeDirectories(o.out);
+    acslam::writeFileAtomic(o.out + "/oracle.json", oracleJson(w->spec.name, r, names, o, camera, load, wall, true) + "\n");
+    if (!cv::imwrite(o.out + "/oracle.png", renderOracle(w->ground_truth, r)))
+      throw acslam::Error("oracle: cannot write " + o.out + "/oracle.png");
+  }
   return 0;
 }
 
@@ -443,6 +586,7 @@ int main(int argc, char** argv) {
   if (!args.empty()) args.erase(args.begin());
   try {
     if (cmd == "world-info") return cmdWorldInfo(args);
+    if (cmd == "oracle") return cmdOracle(args);
     if (cmd == "run") return cmdRun(args);
     if (cmd == "bench") return cmdBench(args);
     if (cmd == "bench-slam") {
@@ -453,8 +597,8 @@ int main(int argc, char** argv) {
       if (!has_out) a.insert(a.end(), {"--out", "results/bench_slam"});
       return cmdBenchSlam(a);
     }
-    std::cerr << "usage: acslam_sim world-info WORLD.yaml | run --world W [--duration S] [--seed N] [--out DIR] | "
-                 "bench --world W [--duration S] [--seed N]\n";
+    std::cerr << "usage: acslam_sim world-info WORLD.yaml | oracle WORLD.yaml [--spacing M] [--headings N] [--out DIR] | "
+                 "run --world W [--duration S] [--seed N] [--out DIR] | bench --world W [--duration S] [--seed N]\n";
     return 2;
   } catch (const UsageError& e) {
     std::cerr << "acslam sim: error: " << e.what() << "\n";
@@ -464,6 +608,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const acslam::MapError& e) {
     std::cerr << "acslam sim: map error: " << e.what() << "\n";
+    return 2;
+  } catch (const acslam::OracleError& e) {
+    std::cerr << "acslam sim: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "acslam sim: error: " << e.what() << "\n";
