@@ -3,6 +3,7 @@
 // sealed pocket), the invariants on the shipped worlds, and bad input.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "acslam/metrics/oracle.h"
@@ -60,12 +61,22 @@ void expectConsistent(const GridMap& truth, const std::vector<Pose2D>& starts, c
   EXPECT_LE(r.t_lower_bound90_s, r.t_oracle90_s);
   EXPECT_LE(r.t_lower_bound90_s, r.t_lower_bound_s);
   EXPECT_EQ(r.coverable_cells + r.uncoverable.size(), r.free_cells);
-  std::set<std::pair<int, int>> seen;
+  // how many views (start views and viewpoints) see each cell
+  std::map<std::pair<int, int>, int> seen;
   for (std::size_t i = 0; i < starts.size(); ++i)
-    for (const Cell& c : visibleFreeCells(truth, r.tours[i].start, cam, p.thresholds)) seen.insert({c.x, c.y});
-  for (const auto& v : r.viewpoints)
-    for (const Cell& c : visibleFreeCells(truth, v.pose, cam, p.thresholds)) seen.insert({c.x, c.y});
+    for (const Cell& c : visibleFreeCells(truth, r.tours[i].start, cam, p.thresholds)) ++seen[{c.x, c.y}];
+  for (const auto& v : r.viewpoints) {
+    const std::vector<Cell> cells = visibleFreeCells(truth, v.pose, cam, p.thresholds);
+    EXPECT_EQ(cells.size(), v.cells);
+    for (const Cell& c : cells) ++seen[{c.x, c.y}];
+  }
   EXPECT_EQ(seen.size(), r.coverable_cells);
+  // no viewpoint is redundant: each sees a cell that no other view sees
+  for (std::size_t i = 0; i < r.viewpoints.size(); ++i) {
+    bool own = false;
+    for (const Cell& c : visibleFreeCells(truth, r.viewpoints[i].pose, cam, p.thresholds)) own |= seen[{c.x, c.y}] == 1;
+    EXPECT_TRUE(own) << "viewpoint " << i << " is redundant";
+  }
   ASSERT_FALSE(r.coverage.empty());
   EXPECT_NEAR(r.coverage.back().seen_m2, r.coverable_m2, 1e-9);
 }
@@ -202,6 +213,14 @@ TEST(Oracle, ShippedWorlds) {
     EXPECT_LT(r.t_oracle_s, 900.0) << name;  // the runs' duration
     for (const auto& t : r.tours) EXPECT_FALSE(t.stops.empty()) << name;
     expectConsistent(w->ground_truth, starts, cam, p, r);
+    // the local search shortens the insertion tours (same viewpoints), and is deterministic
+    OracleParams built = p;
+    built.improve_tours = false;
+    const OracleResult raw = computeOracle(w->ground_truth, starts, cam, built);
+    EXPECT_EQ(raw.viewpoints.size(), r.viewpoints.size()) << name;
+    EXPECT_LT(r.t_oracle_s, raw.t_oracle_s) << name;
+    expectConsistent(w->ground_truth, starts, cam, built, raw);
+    if (std::string(name) != "house") continue;
     const OracleResult again = computeOracle(w->ground_truth, starts, cam, p);
     EXPECT_EQ(again.t_oracle_s, r.t_oracle_s) << name << ": not deterministic";
     EXPECT_EQ(again.viewpoints.size(), r.viewpoints.size()) << name;

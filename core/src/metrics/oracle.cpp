@@ -273,7 +273,7 @@ class TourPlanner {
     for (int round = 0; round < 10000; ++round) {
       bool changed = false;
       for (auto& t : tours_) changed |= localSearch(t);
-      changed |= relocateBetweenTours();
+      changed |= improveBetweenTours();
       if (!changed) return;
     }
   }
@@ -348,34 +348,103 @@ class TourPlanner {
     return any;
   }
 
-  // Moves one stop to another robot when the longer of the two tours gets shorter (so the
-  // sorted list of tour times decreases and this terminates); the best such move.
-  bool relocateBetweenTours() {
-    double best_gain = kEps;
-    std::size_t br = 0, bq = 0, bi = 0, bpos = 0;
+  // Time from the start to each stop of t (0 for the start itself).
+  std::vector<double> prefixTimes(const std::vector<int>& t) const {
+    std::vector<double> p(t.size(), 0.0);
+    for (std::size_t i = 1; i < t.size(); ++i) p[i] = p[i - 1] + T_[t[i - 1]][t[i]];
+    return p;
+  }
+
+  // What tour t saves without its stop i.
+  double removalSaving(const std::vector<int>& t, std::size_t i) const {
+    return T_[t[i - 1]][t[i]] + edge(t, i, i + 1) - (i + 1 < t.size() ? T_[t[i - 1]][t[i + 1]] : 0.0);
+  }
+
+  // The best move of one stop to another robot, swap of two stops of two robots, or exchange of
+  // two tours' tails, by the
+  // potential (makespan, sum of tour times): lower makespan first, then less total driving at
+  // the same makespan (which untangles tours the makespan alone does not see). The potential
+  // decreases with every move, so this terminates.
+  bool improveBetweenTours() {
     std::vector<double> times(k_);
-    for (std::size_t r = 0; r < k_; ++r) times[r] = time(tours_[r]);
+    double sum = 0.0;
+    for (std::size_t r = 0; r < k_; ++r) sum += times[r] = time(tours_[r]);
+    const double span = *std::max_element(times.begin(), times.end());
+    double best_span = span, best_sum = sum;
+    std::vector<int> best_r, best_q;
+    std::size_t br = 0, bq = 0;
+    auto consider = [&](std::size_t r, std::size_t q, double new_r, double new_q, auto&& make) {
+      double new_span = std::max(new_r, new_q);
+      for (std::size_t o = 0; o < k_; ++o)
+        if (o != r && o != q) new_span = std::max(new_span, times[o]);
+      const double new_sum = sum - times[r] - times[q] + new_r + new_q;
+      if (new_span < best_span - kEps || (new_span < best_span + kEps && new_sum < best_sum - kEps)) {
+        best_span = new_span;
+        best_sum = new_sum;
+        br = r, bq = q;
+        make(&best_r, &best_q);
+      }
+    };
     for (std::size_t r = 0; r < k_; ++r)
-      for (std::size_t i = 1; i < tours_[r].size(); ++i) {
-        const auto& t = tours_[r];
-        const double removed = T_[t[i - 1]][t[i]] + edge(t, i, i + 1) - (i + 1 < t.size() ? T_[t[i - 1]][t[i + 1]] : 0.0);
-        for (std::size_t q = 0; q < k_; ++q) {
-          if (q == r) continue;
+      for (std::size_t q = 0; q < k_; ++q) {
+        if (q == r) continue;
+        const std::vector<int>& tr = tours_[r];
+        const std::vector<int>& tq = tours_[q];
+        for (std::size_t i = 1; i < tr.size(); ++i) {
+          std::vector<int> r_less(tr);
+          r_less.erase(r_less.begin() + static_cast<long>(i));
+          const double r_less_time = times[r] - removalSaving(tr, i);
+          // move tr[i] to q
           std::size_t pos = 0;
-          const double added = bestInsertion(t[i], tours_[q], &pos);
-          if (added == kInf) continue;
-          const double before = std::max(times[r], times[q]);
-          const double after = std::max(times[r] - removed, times[q] + added);
-          if (before - after > best_gain) {
-            best_gain = before - after;
-            br = r, bq = q, bi = i, bpos = pos;
+          const double added = bestInsertion(tr[i], tq, &pos);
+          if (added < kInf)
+            consider(r, q, r_less_time, times[q] + added, [&](std::vector<int>* nr, std::vector<int>* nq) {
+              *nr = r_less;
+              *nq = tq;
+              nq->insert(nq->begin() + static_cast<long>(pos) + 1, tr[i]);
+            });
+          if (q < r) continue;  // each swap once
+          // swap tr[i] and tq[j], each at its best place in the other tour
+          for (std::size_t j = 1; j < tq.size(); ++j) {
+            std::vector<int> q_less(tq);
+            q_less.erase(q_less.begin() + static_cast<long>(j));
+            std::size_t pr = 0, pq = 0;
+            const double into_r = bestInsertion(tq[j], r_less, &pr), into_q = bestInsertion(tr[i], q_less, &pq);
+            if (into_r == kInf || into_q == kInf) continue;
+            consider(r, q, r_less_time + into_r, times[q] - removalSaving(tq, j) + into_q,
+                     [&](std::vector<int>* nr, std::vector<int>* nq) {
+                       *nr = r_less;
+                       nr->insert(nr->begin() + static_cast<long>(pr) + 1, tq[j]);
+                       *nq = q_less;
+                       nq->insert(nq->begin() + static_cast<long>(pq) + 1, tr[i]);
+                     });
           }
         }
       }
-    if (best_gain <= kEps) return false;
-    const int v = tours_[br][bi];
-    tours_[br].erase(tours_[br].begin() + static_cast<long>(bi));
-    tours_[bq].insert(tours_[bq].begin() + static_cast<long>(bpos) + 1, v);
+    // exchange the tails of two tours (2-opt*): r keeps its stops up to i and continues with
+    // q's after j, and the other way round
+    for (std::size_t r = 0; r < k_; ++r)
+      for (std::size_t q = r + 1; q < k_; ++q) {
+        const std::vector<int>& tr = tours_[r];
+        const std::vector<int>& tq = tours_[q];
+        const std::vector<double> pr = prefixTimes(tr), pq = prefixTimes(tq);
+        for (std::size_t i = 0; i < tr.size(); ++i)
+          for (std::size_t j = 0; j < tq.size(); ++j) {
+            if (i + 1 == tr.size() && j + 1 == tq.size()) continue;  // both tails empty
+            const double new_r = pr[i] + (j + 1 < tq.size() ? T_[tr[i]][tq[j + 1]] + pq.back() - pq[j + 1] : 0.0);
+            const double new_q = pq[j] + (i + 1 < tr.size() ? T_[tq[j]][tr[i + 1]] + pr.back() - pr[i + 1] : 0.0);
+            if (!(new_r < kInf && new_q < kInf)) continue;
+            consider(r, q, new_r, new_q, [&](std::vector<int>* nr, std::vector<int>* nq) {
+              nr->assign(tr.begin(), tr.begin() + static_cast<long>(i) + 1);
+              nr->insert(nr->end(), tq.begin() + static_cast<long>(j) + 1, tq.end());
+              nq->assign(tq.begin(), tq.begin() + static_cast<long>(j) + 1);
+              nq->insert(nq->end(), tr.begin() + static_cast<long>(i) + 1, tr.end());
+            });
+          }
+      }
+    if (best_r.empty()) return false;
+    tours_[br] = std::move(best_r);
+    tours_[bq] = std::move(best_q);
     return true;
   }
 
@@ -586,7 +655,7 @@ OracleResult computeOracle(const GridMap& truth, const std::vector<Pose2D>& star
                    std::fabs(std::remainder(node_heading[b] - node_heading[a], 2.0 * kPi)) / params.max_angular_speed;
   TourPlanner planner(time, k);
   planner.build();
-  planner.improve();
+  if (params.improve_tours) planner.improve();
 
   struct Event {
     double t;

@@ -34,8 +34,8 @@
 //  5. Min-max tours: travel time between two views = shortest 8-connected path on the
 //     drivable cells / max_linear_speed + |heading change| / max_angular_speed (turn in place;
 //     turns along the path are not charged). Cheapest insertion by resulting makespan builds the
-//     tours; 2-opt, or-opt and moves of a view between two robots improve them while the longer
-//     of the changed tours gets shorter. Tours are open (no return to the start).
+//     tours; 2-opt and or-opt within a tour, and moves, swaps and tail exchanges (2-opt*) between
+//     two robots improve them while (makespan, total time) decreases. Tours are open (no return).
 //
 // What the numbers are: t_oracle_s is the makespan of an achievable plan in this model (greedy
 // set cover and a heuristic tour): an upper bound on the optimal oracle time, not a proof of a
@@ -77,6 +77,7 @@ struct OracleParams {
   double max_angular_speed = 1.5;     // rad/s
   double robot_radius = 0.1414;       // m, >= 0 (a 0.2 x 0.2 m footprint turning in place)
   double coverage_fraction = 0.9;     // for t_oracle90_s and t_lower_bound90_s, (0, 1]
+  bool improve_tours = true;          // false: the insertion tours as built (for comparison)
   OccupancyThresholds thresholds;     // what is free and what is an obstacle in the map
 };
 
