@@ -1,6 +1,8 @@
 // The command-line tool: the frontier demo end to end, `plugins`, and bad input (one-line
 // error, non-zero exit, never a crash).
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -15,6 +17,11 @@ std::string cli() { return ACSLAM_CLI; }
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
 std::string defaultConfig() { return sourceDir() + "/config/frontiers.yaml"; }
 
@@ -105,6 +112,34 @@ TEST(Cli, PluginsListsEveryPluginWithParameters) {
                         "connectivity", "min_size", "[1, 1000000]", "one of {local, merged, iou}",
                         "acslam::PathPlanner"})
     EXPECT_TRUE(has(r.out, s)) << s << "\n" << r.out;
+}
+
+TEST(SimCli, OracleJsonPictureAndBadInput) {
+  const std::string sim = ACSLAM_SIM_CLI;
+  const std::string dir = makeTempDir();
+  auto r = runCommand(sim + " oracle " + sourceDir() + "/worlds/two_rooms.yaml --spacing 0.5 --headings 8 --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(lines(r.out), 1u) << r.out;
+  for (const char* key : {"\"world\": \"two_rooms\"", "\"free_area_m2\": 29.360", "\"coverable_m2\": ", "\"viewpoints\": ",
+                          "\"t_oracle_s\": ", "\"t_oracle90_s\": ", "\"t_lower_bound_s\": ", "{\"name\": \"robot_1\", \"stops\": ",
+                          "\"wall_s\": "})
+    EXPECT_TRUE(has(r.out, key)) << key << "\n" << r.out;
+  EXPECT_FALSE(has(r.out, "uav_0")) << "the oracle team is the ground robots";
+  EXPECT_FALSE(cv::imread(dir + "/oracle.png").empty());
+  ASSERT_TRUE(fileExists(dir + "/oracle.json"));
+  const std::string json = readFile(dir + "/oracle.json");
+  EXPECT_TRUE(has(json, "\"viewpoint_poses\": [{\"x\": ")) << json;
+  EXPECT_TRUE(has(json, "\"coverage\": [[0.000, ")) << json;
+  const std::string world = sourceDir() + "/worlds/two_rooms.yaml";
+  for (const std::string& args : {"oracle " + dir + "/none.yaml", "oracle " + world + " --spacing 0",
+                                  "oracle " + world + " --spacing -1", "oracle " + world + " --headings 0",
+                                  "oracle " + world + " --spacing", std::string("oracle"), "oracle " + world + " --colour red"}) {
+    r = runCommand(sim + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
+    EXPECT_EQ(lines(r.out), 1u) << args << "\n" << r.out;
+  }
+  r = runCommand(sim + " oracle " + world + " --spacing 0");
+  EXPECT_TRUE(has(r.out, "--spacing '0' must be > 0")) << r.out;
 }
 
 TEST(SimCli, WorldInfoAndBadInput) {

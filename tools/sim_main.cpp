@@ -113,7 +113,7 @@ OracleOptions parseOracle(const std::vector<std::string>& args) {
 }
 
 cv::Mat renderOracle(const acslam::GridMap& truth, const acslam::OracleResult& r) {
-  const int scale = std::max(1, 900 / std::max(truth.width(), truth.height()));
+  const int scale = std::max(2, 1000 / std::max(truth.width(), truth.height()));
   cv::Mat img = acslam::renderMap(truth, scale);
   auto px = [&](const acslam::Point2D& p) {
     acslam::Cell c = truth.worldToCellUnchecked(p);
