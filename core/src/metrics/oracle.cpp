@@ -381,7 +381,8 @@ class TourPlanner {
       if (new_span < best_span - kEps || (new_span < best_span + kEps && new_sum < best_sum - kEps)) {
         best_span = new_span;
         best_sum = new_sum;
-        br = r, bq = q;
+        br = r;
+        bq = q;
         make(&best_r, &best_q);
       }
     };
@@ -486,7 +487,10 @@ uint32_t startCell(const GridMap& truth, const Grid& g, const std::vector<uint8_
       const int x = c.x + dx, y = c.y + dy;
       if (!g.in(x, y) || !drivable[g.idx(x, y)]) continue;
       const double d = distance(truth.cellCenter(x, y), s.position());
-      if (d < best - kEps) best = d, out = g.idx(x, y);
+      if (d < best - kEps) {
+        best = d;
+        out = g.idx(x, y);
+      }
     }
   if (best == kInf)
     throw OracleError("oracle: start " + std::to_string(i) + " (" + fmt(s.x) + ", " + fmt(s.y) +
@@ -532,8 +536,12 @@ OracleResult computeOracle(const GridMap& truth, const std::vector<Pose2D>& star
   // 2. candidate positions: the starts' cells, then one per block
   std::vector<uint32_t> positions;
   std::vector<uint8_t> is_position(n_cells, 0);
-  for (uint32_t s : start_cells)
-    if (!is_position[s]) is_position[s] = 1, positions.push_back(s);
+  auto addPosition = [&](uint32_t c) {
+    if (is_position[c]) return;
+    is_position[c] = 1;
+    positions.push_back(c);
+  };
+  for (uint32_t s : start_cells) addPosition(s);
   const int step = std::max(1, static_cast<int>(std::lround(params.spacing / g.res)));
   for (int by = 0; by * step < g.h; ++by)
     for (int bx = 0; bx * step < g.w; ++bx) {
@@ -544,9 +552,12 @@ OracleResult computeOracle(const GridMap& truth, const std::vector<Pose2D>& star
         for (int x = bx * step; x < std::min(g.w, (bx + 1) * step); ++x) {
           if (!reachable[g.idx(x, y)]) continue;
           const double d = std::hypot(x + 0.5 - mx, y + 0.5 - my);
-          if (d < best - kEps) best = d, pick = g.idx(x, y);
+          if (d < best - kEps) {
+            best = d;
+            pick = g.idx(x, y);
+          }
         }
-      if (best < kInf && !is_position[pick]) is_position[pick] = 1, positions.push_back(pick);
+      if (best < kInf) addPosition(pick);
     }
   const std::size_t H = static_cast<std::size_t>(params.headings);
   res.candidates = positions.size() * H;
@@ -603,7 +614,10 @@ OracleResult computeOracle(const GridMap& truth, const std::vector<Pose2D>& star
       queue.push(now);
       continue;
     }
-    for (uint32_t c : cells) covered[c] = 1, ++seen_count[c];
+    for (uint32_t c : cells) {
+      covered[c] = 1;
+      ++seen_count[c];
+    }
     left -= gain;
     chosen.push_back({top.cand, gain, std::move(cells)});
   }
@@ -693,15 +707,21 @@ OracleResult computeOracle(const GridMap& truth, const std::vector<Pose2D>& star
   });
   std::fill(covered.begin(), covered.end(), 0);
   std::size_t seen = 0;
-  for (std::size_t i = 0; i < k; ++i)
-    caster.cast(start_cells[i], starts[i].yaw - g.yaw, [&](uint32_t c) { seen += !covered[c], covered[c] = 1; });
+  auto see = [&](uint32_t c) {
+    seen += !covered[c];
+    covered[c] = 1;
+  };
+  for (std::size_t i = 0; i < k; ++i) caster.cast(start_cells[i], starts[i].yaw - g.yaw, see);
   const double target90 = params.coverage_fraction * static_cast<double>(res.coverable_cells);
   bool have90 = static_cast<double>(seen) >= target90 - kEps;
   res.coverage.push_back({0.0, seen * cell_area});
   for (const Event& e : events) {
-    for (uint32_t c : view_cells[e.view]) seen += !covered[c], covered[c] = 1;
+    for (uint32_t c : view_cells[e.view]) see(c);
     res.coverage.push_back({e.t, seen * cell_area});
-    if (!have90 && static_cast<double>(seen) >= target90 - kEps) have90 = true, res.t_oracle90_s = e.t;
+    if (!have90 && static_cast<double>(seen) >= target90 - kEps) {
+      have90 = true;
+      res.t_oracle90_s = e.t;
+    }
     if (seen == res.coverable_cells) {
       res.t_oracle_s = e.t;
       break;
