@@ -117,7 +117,7 @@ target_link_libraries(acslam_experiment acslam_sim acslam_core ${OpenCV_LIBS} ya
 
 # --- ROS glue --------------------------------------------------------------------------------
 add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp ros/src/sim_conversions.cpp
-  ros/src/slam_conversions.cpp ros/src/experiment_launcher.cpp)
+  ros/src/slam_conversions.cpp ros/src/experiment_launcher.cpp ros/src/experiment_visualizer.cpp)
 target_compile_options(acslam_ros PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(acslam_ros acslam_experiment acslam_sim acslam_core ${catkin_LIBRARIES})
 

@@ -88,3 +88,33 @@ TEST(Conversions, PoseGraphMarkersPointCloudAndState) {
   EXPECT_STREQ(toString(SlamState::Lost), "LOST");
   EXPECT_STREQ(toString(SlamState::NotInitialized), "NOT_INITIALIZED");
 }
+
+TEST(Conversions, PosesTransformsPathsAndSphereLists) {
+  const Pose2D q{1.0, -2.0, M_PI / 2};
+  const auto tf = toTransform(q, 4.0, "map", "uav_0/map", ros::Time(3.0));
+  EXPECT_EQ(tf.header.frame_id, "map");
+  EXPECT_EQ(tf.child_frame_id, "uav_0/map");
+  EXPECT_DOUBLE_EQ(tf.transform.translation.y, -2.0);
+  EXPECT_DOUBLE_EQ(tf.transform.translation.z, 4.0);
+  EXPECT_NEAR(tf.transform.rotation.z, std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(tf.transform.rotation.w, std::sqrt(0.5), 1e-12);
+  const auto path = toPathMsg({{0, 0, 0}, q}, "map", ros::Time(3.0), 0.5);
+  EXPECT_EQ(path.header.frame_id, "map");
+  ASSERT_EQ(path.poses.size(), 2u);
+  EXPECT_EQ(path.poses[1].header.frame_id, "map");
+  EXPECT_DOUBLE_EQ(path.poses[1].pose.position.x, 1.0);
+  EXPECT_DOUBLE_EQ(path.poses[1].pose.position.z, 0.5);
+  std_msgs::ColorRGBA c;
+  c.g = 1.0f;
+  c.a = 1.0f;
+  const auto m = toSphereList({{1, 2}, {3, 4}}, 0.1, "map", ros::Time(3.0), "robot_0/filtered", 0, 0.25, c);
+  EXPECT_EQ(m.type, visualization_msgs::Marker::SPHERE_LIST);
+  EXPECT_EQ(m.action, visualization_msgs::Marker::ADD);
+  ASSERT_EQ(m.points.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.points[1].y, 4.0);
+  EXPECT_DOUBLE_EQ(m.points[1].z, 0.1);
+  EXPECT_FLOAT_EQ(m.color.g, 1.0f);
+  // rviz rejects an empty list: the marker is deleted instead
+  EXPECT_EQ(toSphereList({}, 0.0, "map", ros::Time(3.0), "robot_0/filtered", 0, 0.25, c).action,
+            visualization_msgs::Marker::DELETE);
+}

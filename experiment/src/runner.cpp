@@ -332,6 +332,9 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     team.push_back({r.name, r.type == AgentType::Uav, relative(r0, r.pose)});
   }
   Executor executor(team, plugins, st.executor);
+  std::vector<AgentSlamView> slam_views(n);
+  for (std::size_t i = 0; i < n; ++i)
+    slam_views[i] = {slam[i].get(), simulator.robot(i).type == AgentType::Uav ? simulator.robot(i).altitude : 0.0};
 
   std::vector<RangeScan> scans(n);
   std::vector<std::vector<double>> ate_err(n);
@@ -420,7 +423,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
         cov_times_ground.update(t, coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2));
       }
       wall_decisions += std::chrono::duration<double>(Clock::now() - td).count();
-      if (decided && opt.on_cycle) opt.on_cycle(t, executor);
+      if (decided && opt.on_cycle) opt.on_cycle(t, executor, slam_views);
     }
     if (k % control_every == 0) {
       const auto tc = Clock::now();

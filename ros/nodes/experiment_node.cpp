@@ -1,25 +1,27 @@
 // experiment node: runs one experiment (the same code as acslam_experiment) from private
 // parameters, the node experiment.launch starts. Parameters: ~world, ~method (preset name or
-// YAML file), ~seed, ~duration (s of sim time), ~out, ~visualize. With visualize it publishes,
-// after every decision cycle, the merged map (~merged_map, nav_msgs/OccupancyGrid, frame
-// "map" = robot_0's start), the ground robots' map (~ground_map) and the robots' goals
-// (~goals, geometry_msgs/PoseArray). The run is lockstep and faster than real time; ROS time
-// is not used. At the end it publishes ~summary (std_msgs/String, latched): the summary.json
-// text, or {"error": "..."} on failure. Exit code 0 on success, 2 for bad input, 1 otherwise;
-// roslaunch ends with it (required="true"). With ~linger it keeps running after the end until
-// shut down, so that a rostest can read ~summary.
+// YAML file), ~seed, ~duration (s of sim time), ~out, ~visualize, ~viz_rate. With visualize it
+// publishes the run for rviz and rosbag (ExperimentVisualizer: /clock, tf, maps, trajectories,
+// frontiers, goals, plans, pose graphs) at most ~viz_rate times per simulated second (default
+// 1 Hz); it only reads, so the results are the same as without. The run is lockstep and faster
+// than real time; ROS time is not used (stamps are the simulated time). At the end it publishes
+// ~summary (std_msgs/String, latched): the summary.json text, or {"error": "..."} on failure.
+// Exit code 0 on success, 2 for bad input, 1 otherwise; roslaunch ends with it
+// (required="true"). With ~linger it keeps running after the end until shut down, so that a
+// rostest can read ~summary and the latched topics.
+#include <iomanip>
 #include <iostream>
 
-#include <geometry_msgs/PoseArray.h>
-#include <nav_msgs/OccupancyGrid.h>
+#include <memory>
+
 #include <std_msgs/String.h>
 #include <opencv2/core.hpp>
 #include <ros/ros.h>
 
 #include "acslam/errors.h"
 #include "acslam/report.h"
-#include "acslam/ros/conversions.h"
 #include "acslam/ros/experiment_launcher.h"
+#include "acslam/ros/experiment_visualizer.h"
 #include "acslam/sim/world.h"
 
 namespace {
@@ -67,34 +69,22 @@ int run(ros::NodeHandle& pnh, ros::Publisher& summary) {
   if (seed < 0) return fail("seed", "'" + std::to_string(seed) + "' must be >= 0");
   if (!(rq.duration > 0)) return fail("duration", "'" + std::to_string(rq.duration) + "' must be > 0");
   rq.seed = static_cast<uint64_t>(seed);
-  ros::Publisher merged, ground, goals;
+  double viz_rate = 1.0;
+  pnh.param("viz_rate", viz_rate, 1.0);
+  if (!(viz_rate > 0)) return fail("viz_rate", "'" + std::to_string(viz_rate) + "' must be > 0 (Hz of simulated time)");
+  std::unique_ptr<acslam::ExperimentVisualizer> viz;
   if (visualize) {
-    merged = pnh.advertise<nav_msgs::OccupancyGrid>("merged_map", 1, true);
-    ground = pnh.advertise<nav_msgs::OccupancyGrid>("ground_map", 1, true);
-    goals = pnh.advertise<geometry_msgs::PoseArray>("goals", 1, true);
-    rq.on_cycle = [&](double, const acslam::Executor& e) {
-      const ros::Time now = ros::Time::now();
-      if (!e.teamMap().empty()) merged.publish(acslam::toOccupancyGrid(e.teamMap(), "map", now));
-      if (!e.groundMap().empty()) ground.publish(acslam::toOccupancyGrid(e.groundMap(), "map", now));
-      geometry_msgs::PoseArray pa;
-      pa.header.frame_id = "map";
-      pa.header.stamp = now;
-      for (std::size_t i = 0; i < e.team().size(); ++i) {
-        const auto& r = e.record(i);
-        if (!r.has_goal) continue;
-        geometry_msgs::Pose p;
-        p.position.x = r.goal.x;
-        p.position.y = r.goal.y;
-        p.orientation.w = 1.0;
-        pa.poses.push_back(p);
-      }
-      goals.publish(pa);
-    };
+    viz = std::make_unique<acslam::ExperimentVisualizer>(pnh, viz_rate);
+    rq.on_cycle = [v = viz.get()](double t, const acslam::Executor& e,
+                                  const std::vector<acslam::experiment::AgentSlamView>& s) { v->onCycle(t, e, s); };
   }
   try {
     const auto s = acslam::runExperiment(rq, std::cerr);
     std::cout << "coverage " << s.coverage_pct << " % (ground robots " << s.coverage_ground_pct << " %), rtf " << s.rtf
               << ", summary: " << rq.out << "/summary.json" << std::endl;
+    if (viz)
+      std::cerr << "experiment: visualisation: " << viz->updates() << " updates (every " << std::setprecision(3)
+                << viz->period() << " s of sim time), " << viz->wallSeconds() << " s wall" << std::endl;
     std_msgs::String m;
     m.data = s.toJson();
     summary.publish(m);

@@ -91,4 +91,65 @@ visualization_msgs::MarkerArray toMarkers(const GridMap& map, const Frontiers& f
   return arr;
 }
 
+geometry_msgs::Pose toPose(const Pose2D& pose, double z) {
+  geometry_msgs::Pose p;
+  p.position.x = pose.x;
+  p.position.y = pose.y;
+  p.position.z = z;
+  p.orientation.z = std::sin(pose.yaw / 2.0);
+  p.orientation.w = std::cos(pose.yaw / 2.0);
+  return p;
+}
+
+geometry_msgs::TransformStamped toTransform(const Pose2D& pose, double z, const std::string& parent,
+                                            const std::string& child, const ros::Time& stamp) {
+  geometry_msgs::TransformStamped tf;
+  tf.header.frame_id = parent;
+  tf.header.stamp = stamp;
+  tf.child_frame_id = child;
+  const geometry_msgs::Pose p = toPose(pose, z);
+  tf.transform.translation.x = p.position.x;
+  tf.transform.translation.y = p.position.y;
+  tf.transform.translation.z = p.position.z;
+  tf.transform.rotation = p.orientation;
+  return tf;
+}
+
+nav_msgs::Path toPathMsg(const Path& path, const std::string& frame_id, const ros::Time& stamp, double z) {
+  nav_msgs::Path msg;
+  msg.header.frame_id = frame_id;
+  msg.header.stamp = stamp;
+  msg.poses.reserve(path.size());
+  for (const Pose2D& q : path) {
+    geometry_msgs::PoseStamped p;
+    p.header = msg.header;
+    p.pose = toPose(q, z);
+    msg.poses.push_back(p);
+  }
+  return msg;
+}
+
+visualization_msgs::Marker toSphereList(const std::vector<Point2D>& points, double z, const std::string& frame_id,
+                                        const ros::Time& stamp, const std::string& ns, int id, double scale,
+                                        const std_msgs::ColorRGBA& color) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = frame_id;
+  m.header.stamp = stamp;
+  m.ns = ns;
+  m.id = id;
+  m.type = visualization_msgs::Marker::SPHERE_LIST;
+  m.action = points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.scale.x = m.scale.y = m.scale.z = scale;
+  m.color = color;
+  for (const Point2D& q : points) {
+    geometry_msgs::Point p;
+    p.x = q.x;
+    p.y = q.y;
+    p.z = z;
+    m.points.push_back(p);
+  }
+  return m;
+}
+
 }  // namespace acslam

@@ -17,6 +17,7 @@
 #include "acslam/exploration/executor.h"
 
 namespace acslam {
+class AgentSlam;
 namespace experiment {
 
 // Settings of a method preset outside the plugin slots: the `executor:` and `experiment:`
@@ -37,6 +38,15 @@ Settings parseSettings(const YAML::Node& root, const std::string& file);
 // The top-level sections parseSettings() owns (for ConfigOptions::extra_sections).
 const std::vector<std::string>& settingsSections();
 
+// What on_cycle may read of one agent's SLAM (e.g. to visualise its pose and pose graph).
+struct AgentSlamView {
+  const AgentSlam* slam = nullptr;  // its estimate, in its SLAM frame (valid during the call)
+  double frame_height = 0.0;        // m: height of its SLAM frame above the floor (a UAV's altitude)
+};
+// Called after every decision cycle with the sim time, the executor and one view per agent (team
+// order), e.g. to publish maps; must only read.
+using CycleCallback = std::function<void(double, const Executor&, const std::vector<AgentSlamView>&)>;
+
 struct Options {
   std::string world;        // world YAML
   std::string method;       // name written to the summary
@@ -45,8 +55,7 @@ struct Options {
   std::string out;          // output folder (created)
   bool images = true;
   int progress_steps = 10;  // progress lines over the run
-  // Called after every decision cycle (sim time, executor), e.g. to publish maps.
-  std::function<void(double, const Executor&)> on_cycle;
+  CycleCallback on_cycle;  // optional
 };
 
 struct AgentSummary {

@@ -18,7 +18,7 @@ struct ExperimentRequest {
   double duration = 900.0;
   std::string out;
   bool images = true;
-  std::function<void(double, const Executor&)> on_cycle;  // optional
+  experiment::CycleCallback on_cycle;  // optional
 };
 
 // The preset file for `method`: an existing path as is, else <package>/config/methods/<method>.yaml.
