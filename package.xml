@@ -32,7 +32,10 @@
   <depend>tinyxml2</depend>
   <depend>libode-dev</depend>
 
+  <exec_depend>rosbag</exec_depend>  <!-- experiment.launch record:=true; rviz (rviz:=true) is optional -->
+
   <test_depend>rostest</test_depend>
+  <test_depend>rosbag_storage</test_depend>
   <test_depend>gtest</test_depend>
 
   <export>
