@@ -184,6 +184,16 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(${t} acslam_cli acslam_sim_cli acslam_experiment_cli ${ACSLAM_PLUGIN_LIBS})
   endforeach()
 
+  # experiment.launch record:=true through roslaunch (its own master), read with rosbag's storage API.
+  find_package(rosbag_storage REQUIRED)
+  catkin_add_gtest(test_experiment_bag test/test_experiment_bag.cpp)
+  target_compile_definitions(test_experiment_bag PRIVATE ${ACSLAM_TEST_DEFS}
+                             ACSLAM_EXPERIMENT_CLI="$<TARGET_FILE:acslam_experiment_cli>")
+  target_include_directories(test_experiment_bag SYSTEM PRIVATE ${rosbag_storage_INCLUDE_DIRS})
+  target_compile_options(test_experiment_bag PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(test_experiment_bag acslam_core ${rosbag_storage_LIBRARIES} ${catkin_LIBRARIES} yaml-cpp gtest_main)
+  add_dependencies(test_experiment_bag experiment acslam_experiment_cli ${ACSLAM_PLUGIN_LIBS})
+
   add_rostest_gtest(test_frontier_node_ros test/rostest/frontier_node.test test/rostest/test_frontier_node.cpp)
   target_compile_definitions(test_frontier_node_ros PRIVATE ${ACSLAM_TEST_DEFS})
   target_compile_options(test_frontier_node_ros PRIVATE ${ACSLAM_WARNINGS})
@@ -195,6 +205,11 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_experiment_ros PRIVATE ${ACSLAM_WARNINGS})
   target_link_libraries(test_experiment_ros ${catkin_LIBRARIES} yaml-cpp)
   add_dependencies(test_experiment_ros experiment ${ACSLAM_PLUGIN_LIBS})
+
+  add_rostest_gtest(test_experiment_viz_ros test/rostest/experiment_visualize.test test/rostest/test_experiment_viz.cpp)
+  target_compile_options(test_experiment_viz_ros PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(test_experiment_viz_ros ${catkin_LIBRARIES})
+  add_dependencies(test_experiment_viz_ros experiment ${ACSLAM_PLUGIN_LIBS})
 
   add_rostest_gtest(test_sim_ode_ros test/rostest/sim_ode.test test/rostest/test_sim_ode_node.cpp)
   target_compile_options(test_sim_ode_ros PRIVATE ${ACSLAM_WARNINGS})
