@@ -19,7 +19,7 @@ struct ExperimentRequest {
   std::string out;
   bool images = true;
   std::string faults;   // optional faults file (sim::loadFaults)
-  std::function<void(double, const Executor&)> on_cycle;  // optional
+  experiment::CycleCallback on_cycle;  // optional
 };
 
 // The preset file for `method`: an existing path as is, else <package>/config/methods/<method>.yaml.
