@@ -334,3 +334,24 @@ TEST(ExperimentCli, InjectedFaultsAreSurvived) {
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r.out, "faults[0].agent' = 'robot_9'")) << r.out;
 }
+
+// Results are never lost: an output folder that cannot be created or a disk without room is a
+// clear error before the run starts, and the files of an earlier run stay as they were.
+TEST(ExperimentCli, UnwritableOutputOrFullDiskFailsBeforeTheRun) {
+  const std::string exp = ACSLAM_EXPERIMENT_CLI;
+  const std::string dir = makeTempDir();
+  const std::string world = " --world " + sourceDir() + "/worlds/two_rooms.yaml --duration 30";
+  writeFile(dir + "/file", "x");
+  auto r = runCommand(exp + world + " --out " + dir + "/file/run");  // a path through a regular file
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "--out: cannot create directory '" + dir + "/file/")) << r.out;
+  EXPECT_FALSE(has(r.out, "t = 30 / 30 s")) << "the run started";
+  r = runCommand(exp + world + " --out " + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const std::string before = readFile(dir + "/run/summary.json");
+  r = runCommand("ACSLAM_MIN_FREE_MB=1000000000 " + exp + world + " --seed 9 --out " + dir + "/run");
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "KiB free on the file system of '" + dir + "/run'")) << r.out;
+  EXPECT_FALSE(has(r.out, "t = 30 / 30 s")) << "the run started";
+  EXPECT_EQ(readFile(dir + "/run/summary.json"), before);
+}

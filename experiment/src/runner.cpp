@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -395,7 +396,9 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
 
   if (!opt.out.empty()) {
     makeDirectories(opt.out);
-    requireFreeSpace(opt.out, 20ull << 20);  // a run writes a few MB at most
+    // a run writes a few MB; ACSLAM_MIN_FREE_MB overrides the 20 MB asked for
+    const char* min_free = std::getenv("ACSLAM_MIN_FREE_MB");
+    requireFreeSpace(opt.out, (min_free ? std::strtoull(min_free, nullptr, 10) : 20ull) << 20);
   }
   std::ofstream csv;
   const std::string csv_path = opt.out + "/timeseries.csv", csv_part = csv_path + ".part";
