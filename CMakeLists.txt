@@ -11,7 +11,9 @@ option(ACSLAM_WERROR "Treat warnings in project code as errors" OFF)
 # test --sanitize builds this in its own workspace); any UB report aborts.
 option(ACSLAM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(ACSLAM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12 reports false maybe-uninitialized warnings in std::function/std::regex under ASan
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

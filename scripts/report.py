@@ -230,52 +230,47 @@ def running_average(t, y, window):
     return out
 
 
-def fig_frontiers(runs, worlds, methods, path):
-    fig, axes = plt.subplots(len(worlds), len(methods), figsize=(4.5 * len(methods), 3.4 * len(worlds)), squeeze=False)
+def world_method_grid(runs, worlds, methods, path, title, draw, height=3.4):
+    """A panel per world (rows) and method (columns); draw(ax, runs of the panel) fills it."""
+    fig, axes = plt.subplots(len(worlds), len(methods), figsize=(4.5 * len(methods), height * len(worlds)), squeeze=False)
     for i, w in enumerate(worlds):
         for j, m in enumerate(methods):
             ax = axes[i][j]
-            rs = by(runs, w, m)
-            ax.set_title("%s / %s" % (w, m))
-            if not rs:
-                continue
-            for k, (label, c) in enumerate((("detected", "#7f7f7f"), ("after robots' filters", "#1f77b4"),
-                                            ("after server", "#d62728"))):
-                g, mean, _ = grid_mean(rs, lambda r, k=k: r.frontier_series()[k])
-                ax.plot(g / 60, mean, color=c, alpha=0.25, lw=0.8)
-                ax.plot(g / 60, running_average(g, mean, 60.0), color=c, label=label + " (60 s avg)")
-            ax.set_yscale("symlog", linthresh=10)
-            ax.set_xlabel("time (min)")
-            ax.set_ylabel("frontier points")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
+            rs = sorted(by(runs, w, m), key=lambda r: r.seed)
+            ax.set_title("%s / %s%s" % (w, m, title(rs)))
+            if rs:
+                draw(ax, rs)
+                ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+def fig_frontiers(runs, worlds, methods, path):
+    def draw(ax, rs):
+        for k, (label, c) in enumerate((("detected", "#7f7f7f"), ("after robots' filters", "#1f77b4"),
+                                        ("after server", "#d62728"))):
+            g, mean, _ = grid_mean(rs, lambda r, k=k: r.frontier_series()[k])
+            ax.plot(g / 60, mean, color=c, alpha=0.25, lw=0.8)
+            ax.plot(g / 60, running_average(g, mean, 60.0), color=c, label=label + " (60 s avg)")
+        ax.set_yscale("symlog", linthresh=10)
+        ax.set_xlabel("time (min)")
+        ax.set_ylabel("frontier points")
+        ax.grid(alpha=0.3)
+    world_method_grid(runs, worlds, methods, path, lambda rs: "", draw)
 
 
 def fig_dopt(runs, worlds, methods, path):
-    fig, axes = plt.subplots(len(worlds), len(methods), figsize=(4.5 * len(methods), 3.4 * len(worlds)), squeeze=False)
-    for i, w in enumerate(worlds):
-        for j, m in enumerate(methods):
-            ax = axes[i][j]
-            rs = by(runs, w, m)
-            ax.set_title("%s / %s: D-opt" % (w, m))
-            if not rs:
-                continue
-            for k, robot in enumerate(rs[0].robots):
-                g, mean, _ = grid_mean(rs, lambda r, robot=robot: r.series(robot + "_dopt"))
-                mean = np.where(mean > 0, mean, np.nan)
-                ax.plot(g / 60, mean, color=COLORS[k % len(COLORS)], label=robot)
-            if np.any([np.any(r.series(x + "_dopt") > 0) for r in rs for x in r.robots]):
-                ax.set_yscale("log")
-            ax.set_xlabel("time (min)")
-            ax.set_ylabel("edge D-opt (mean over seeds)")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    def draw(ax, rs):
+        for k, robot in enumerate(rs[0].robots):
+            g, mean, _ = grid_mean(rs, lambda r, robot=robot: r.series(robot + "_dopt"))
+            ax.plot(g / 60, np.where(mean > 0, mean, np.nan), color=COLORS[k % len(COLORS)], label=robot)
+        if np.any([np.any(r.series(x + "_dopt") > 0) for r in rs for x in r.robots]):
+            ax.set_yscale("log")
+        ax.set_xlabel("time (min)")
+        ax.set_ylabel("edge D-opt (mean over seeds)")
+        ax.grid(alpha=0.3)
+    world_method_grid(runs, worlds, methods, path, lambda rs: ": D-opt", draw)
 
 
 def read_map(yaml_path):
@@ -294,29 +289,19 @@ def read_map(yaml_path):
 
 
 def fig_goals(runs, worlds, methods, path):
-    fig, axes = plt.subplots(len(worlds), len(methods), figsize=(4.5 * len(methods), 4.0 * len(worlds)), squeeze=False)
-    for i, w in enumerate(worlds):
-        for j, m in enumerate(methods):
-            ax = axes[i][j]
-            rs = sorted(by(runs, w, m), key=lambda r: r.seed)
-            ax.set_title("%s / %s: goals (%d seeds)" % (w, m, len(rs)))
-            if not rs:
-                continue
-            map_yaml = os.path.join(rs[0].folder, "merged_map.yaml")
-            if os.path.isfile(map_yaml):
-                img, extent = read_map(map_yaml)
-                ax.imshow(img, cmap="gray", extent=extent, origin="upper", vmin=0, vmax=255 if img.max() > 1 else 1)
-            for k, robot in enumerate(rs[0].robots):
-                xs = [g["x"] for r in rs for g in r.summary.get("goals", {}).get(robot, []) if g["mode"] == "exploring"]
-                ys = [g["y"] for r in rs for g in r.summary.get("goals", {}).get(robot, []) if g["mode"] == "exploring"]
-                ax.scatter(xs, ys, s=8, color=COLORS[k % len(COLORS)], alpha=0.6, label="%s (%d)" % (robot, len(xs)))
-            ax.set_aspect("equal")
-            ax.set_xlabel("x (m)")
-            ax.set_ylabel("y (m)")
-            ax.legend(fontsize=7, loc="upper right")
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    def draw(ax, rs):
+        map_yaml = os.path.join(rs[0].folder, "merged_map.yaml")
+        if os.path.isfile(map_yaml):
+            img, extent = read_map(map_yaml)
+            ax.imshow(img, cmap="gray", extent=extent, origin="upper", vmin=0, vmax=255 if img.max() > 1 else 1)
+        for k, robot in enumerate(rs[0].robots):
+            goals = [g for r in rs for g in r.summary.get("goals", {}).get(robot, []) if g["mode"] == "exploring"]
+            ax.scatter([g["x"] for g in goals], [g["y"] for g in goals], s=8, color=COLORS[k % len(COLORS)], alpha=0.6,
+                       label="%s (%d)" % (robot, len(goals)))
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+    world_method_grid(runs, worlds, methods, path, lambda rs: ": goals (%d seeds)" % len(rs), draw, height=4.0)
 
 
 # --- report -------------------------------------------------------------------------------
