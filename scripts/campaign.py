@@ -277,7 +277,8 @@ def build_runs(args):
     if not args.duration > 0:
         raise InputError("--duration %g must be > 0" % args.duration)
     out = os.path.abspath(args.out)
-    runs = [Run(wk, wa, mk, ma, s, args.duration, out) for wk, wa in worlds for mk, ma in methods for s in seeds]
+    # seed by seed, so that an interrupted campaign has whole seeds of every world and method
+    runs = [Run(wk, wa, mk, ma, s, args.duration, out) for s in seeds for wk, wa in worlds for mk, ma in methods]
     return worlds, runs, out
 
 

@@ -121,12 +121,12 @@ TEST(Campaign, SlurmScriptRunsOneTaskLocally) {
   const std::string script = readFile(dir + "/job.sh");
   EXPECT_TRUE(has(script, "#SBATCH --array=0-5")) << script;
   EXPECT_EQ(runCommand("bash -n " + dir + "/job.sh").exit_code, 0);
-  // task 4 = dcm, seed 2 (worlds x methods x seeds, in order); the workspace comes from the environment
-  r = runCommand(env() + "SLURM_ARRAY_TASK_ID=4 bash " + dir + "/job.sh");
+  // task 3 = dcm, seed 2 (seed by seed, then worlds, then methods); the workspace comes from the environment
+  r = runCommand(env() + "SLURM_ARRAY_TASK_ID=3 bash " + dir + "/job.sh");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_TRUE(fileExists(dir + "/c/two_rooms/dcm/seed_2/summary.json")) << r.out;
   EXPECT_FALSE(isDir(dir + "/c/two_rooms/ours"));
-  r = runCommand(env() + "SLURM_ARRAY_TASK_ID=4 bash " + dir + "/job.sh");  // resubmitted: skipped
+  r = runCommand(env() + "SLURM_ARRAY_TASK_ID=3 bash " + dir + "/job.sh");  // resubmitted: skipped
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_TRUE(has(r.out, "finished already")) << r.out;
 }
