@@ -1,6 +1,7 @@
 // RGB-D tracking on frames rendered by sim_ode: Kabsch and RANSAC on known transforms, the
 // pose between two rendered frames, and a tracker that turns LOST in front of a plain wall and
 // recovers. The tracker sees only images, depth and wheel odometry; the truth is for checking.
+// The ORB matchers against OpenCV's brute force and a reference guided search.
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -53,6 +54,93 @@ TEST(PoseEstimation, KabschAndRansacOnAKnownTransform) {
   // too few consistent points: not ok
   std::vector<Eigen::Vector3d> few_s(src.begin() + 30, src.begin() + 40), few_d(dst.begin() + 30, dst.begin() + 40);
   EXPECT_FALSE(estimateRigidRansac(few_s, few_d).ok);
+}
+
+TEST(OrbMatching, BruteForceEqualsOpenCvKnnWithRatioTest) {
+  // descriptors with few set bits: many equal distances, so the tie order is checked too
+  std::mt19937_64 rng(7);
+  std::bernoulli_distribution bit(0.04);
+  auto random = [&](int rows) {
+    cv::Mat d(rows, 32, CV_8UC1);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < 32; ++c) {
+        uint8_t v = 0;
+        for (int b = 0; b < 8; ++b) v = static_cast<uint8_t>(v | (bit(rng) << b));
+        d.at<uint8_t>(r, c) = v;
+      }
+    return d;
+  };
+  auto reference = [](const cv::Mat& a, const cv::Mat& b, double ratio, int max_distance) {
+    std::vector<std::vector<cv::DMatch>> knn;
+    cv::BFMatcher(cv::NORM_HAMMING).knnMatch(a, b, knn, 2);
+    std::vector<std::pair<int, int>> out;
+    for (const auto& m : knn) {
+      if (m.empty() || m[0].distance > max_distance) continue;
+      if (m.size() > 1 && m[0].distance > ratio * m[1].distance) continue;
+      out.emplace_back(m[0].queryIdx, m[0].trainIdx);
+    }
+    return out;
+  };
+  const cv::Mat a = random(300), b = random(250);
+  for (const auto& [ratio, cap] : std::vector<std::pair<double, int>>{{0.8, 64}, {1.0, 256}, {0.9, 6}}) {
+    const auto got = matchOrb(a, b, ratio, cap);
+    EXPECT_EQ(got, reference(a, b, ratio, cap)) << "ratio " << ratio << ", cap " << cap;
+    EXPECT_GT(got.size(), 20u);
+  }
+  EXPECT_EQ(matchOrb(a, b.row(0)), reference(a, b.row(0), 0.8, 64)) << "a single train descriptor: no ratio test";
+  EXPECT_TRUE(matchOrb(a, cv::Mat()).empty());
+}
+
+TEST(OrbMatching, GuidedMatchingComparesOnlyKeypointsWithinTheRadius) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::uniform_real_distribution<float> px(0.0f, 150.0f);
+  const int n = 200;
+  cv::Mat a(n, 32, CV_8UC1), b(n, 32, CV_8UC1);
+  std::vector<cv::KeyPoint> bk;
+  std::vector<cv::Point2f> pred;
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < 32; ++c) b.at<uint8_t>(i, c) = static_cast<uint8_t>(byte(rng));
+    b.row(i).copyTo(a.row(i));
+    a.at<uint8_t>(i, i % 32) ^= 0x11;  // a[i] is 2 bits from b[i]
+    bk.emplace_back(px(rng), px(rng), 7.0f);
+    // every third point predicted off its keypoint by 5 px, the rest far away or unpredicted
+    if (i % 3 == 0) pred.emplace_back(bk.back().pt.x + 3.0f, bk.back().pt.y + 4.0f);
+    else if (i % 3 == 1) pred.emplace_back(std::fmod(bk.back().pt.x + 60.0f, 150.0f), bk.back().pt.y);
+    else pred.emplace_back(-1.0f, -1.0f);
+  }
+  // the reference: for each predicted a, the best two among the b keypoints within the radius
+  const double radius = 12.0;
+  std::vector<int> best_for_b(n, -1), best_dist(n, 1 << 30);
+  for (int i = 0; i < n; ++i) {
+    if (pred[static_cast<std::size_t>(i)].x < 0) continue;
+    int best = 1 << 30, second = 1 << 30, bj = -1;
+    for (int j = 0; j < n; ++j) {
+      const cv::Point2f d = bk[static_cast<std::size_t>(j)].pt - pred[static_cast<std::size_t>(i)];
+      if (d.dot(d) > radius * radius) continue;
+      const int h = static_cast<int>(cv::norm(a.row(i), b.row(j), cv::NORM_HAMMING));
+      if (h < best) {
+        second = best;
+        best = h;
+        bj = j;
+      } else if (h < second) {
+        second = h;
+      }
+    }
+    if (bj < 0 || best > 64 || (second < (1 << 30) && best > 0.8 * second)) continue;
+    if (best < best_dist[static_cast<std::size_t>(bj)]) {
+      best_dist[static_cast<std::size_t>(bj)] = best;
+      best_for_b[static_cast<std::size_t>(bj)] = i;
+    }
+  }
+  std::vector<std::pair<int, int>> expected;
+  for (int j = 0; j < n; ++j)
+    if (best_for_b[static_cast<std::size_t>(j)] >= 0) expected.emplace_back(best_for_b[static_cast<std::size_t>(j)], j);
+  const auto got = matchOrbGuided(a, pred, b, bk, radius, 0.8, 64);
+  EXPECT_EQ(got, expected);
+  int correct = 0;
+  for (const auto& [i, j] : got) correct += i == j;
+  EXPECT_GE(correct, n / 3 - 3) << "the points predicted near their keypoint are matched";
 }
 
 TEST(PoseEstimation, RecoversTheTransformBetweenTwoRenderedFrames) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace acslam {
 
@@ -32,22 +31,41 @@ RgbdFrame OrbExtractor::extract(const cv::Mat& gray, const cv::Mat& depth, const
   return f;
 }
 
-int hamming32(const uint8_t* a, const uint8_t* b) {
-  int d = 0;
-  for (int k = 0; k < 4; ++k) {
-    uint64_t x, y;
-    std::memcpy(&x, a + 8 * k, 8);
-    std::memcpy(&y, b + 8 * k, 8);
-    d += __builtin_popcountll(x ^ y);
-  }
-  return d;
-}
+namespace {
 
-std::vector<std::pair<int, int>> matchOrbGuided(const cv::Mat& a, const std::vector<cv::Point2f>& predicted,
-                                                const cv::Mat& b, const std::vector<cv::KeyPoint>& bk, double radius,
-                                                double ratio, int max_distance) {
-  std::vector<std::pair<int, int>> out;
-  if (a.empty() || b.empty()) return out;
+// The nearest and second-nearest distance seen so far, as OpenCV's knnMatch(k = 2) keeps them:
+// on equal distances the earlier candidate stays first.
+struct BestTwo {
+  static constexpr int kNone = 1 << 30;
+  int best = kNone, second = kNone, index = -1;
+  void add(int d, int j) {
+    if (d < best) {
+      second = best;
+      best = d;
+      index = j;
+    } else if (d < second) {
+      second = d;
+    }
+  }
+  // distance cap, then Lowe's ratio test when there was a second candidate
+  bool accepted(double ratio, int max_distance) const {
+    return index >= 0 && best <= max_distance && !(second < kNone && best > ratio * second);
+  }
+};
+
+// The matchers' loops, compiled a second time for CPUs with a popcount instruction (every
+// x86-64 of the last 15 years; the default x86-64 target has none and counts bits in software):
+// the Hamming distance is most of their time.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__POPCNT__)
+#define ACSLAM_POPCOUNT_CLONES __attribute__((target_clones("popcnt", "default")))
+#else
+#define ACSLAM_POPCOUNT_CLONES
+#endif
+
+ACSLAM_POPCOUNT_CLONES
+void guidedBest(const cv::Mat& a, const std::vector<cv::Point2f>& predicted, const cv::Mat& b,
+                const std::vector<cv::KeyPoint>& bk, double radius, double ratio, int max_distance,
+                std::vector<int>* best_for_b) {
   // bucket b's keypoints on a grid of radius-sized cells
   const float cell = static_cast<float>(radius);
   float maxx = 0, maxy = 0;
@@ -59,49 +77,62 @@ std::vector<std::pair<int, int>> matchOrbGuided(const cv::Mat& a, const std::vec
   std::vector<std::vector<int>> grid(static_cast<std::size_t>(gw) * gh);
   for (int j = 0; j < static_cast<int>(bk.size()); ++j)
     grid[static_cast<std::size_t>(static_cast<int>(bk[j].pt.y / cell) * gw + static_cast<int>(bk[j].pt.x / cell))].push_back(j);
-  std::vector<int> best_for_b(bk.size(), -1), best_dist_b(bk.size(), 1 << 30);
+  std::vector<int> best_dist_b(bk.size(), BestTwo::kNone);
+  best_for_b->assign(bk.size(), -1);
   const float r2 = static_cast<float>(radius * radius);
   for (int i = 0; i < a.rows && i < static_cast<int>(predicted.size()); ++i) {
     const cv::Point2f p = predicted[static_cast<std::size_t>(i)];
     if (p.x < 0) continue;
     const int cx = static_cast<int>(p.x / cell), cy = static_cast<int>(p.y / cell);
-    int best = 1 << 30, second = 1 << 30, bj = -1;
+    BestTwo m;
     for (int gy = std::max(0, cy - 1); gy <= std::min(gh - 1, cy + 1); ++gy)
       for (int gx = std::max(0, cx - 1); gx <= std::min(gw - 1, cx + 1); ++gx)
         for (int j : grid[static_cast<std::size_t>(gy * gw + gx)]) {
           const float dx = bk[static_cast<std::size_t>(j)].pt.x - p.x, dy = bk[static_cast<std::size_t>(j)].pt.y - p.y;
           if (dx * dx + dy * dy > r2) continue;
-          const int d = hamming32(a.ptr<uint8_t>(i), b.ptr<uint8_t>(j));
-          if (d < best) {
-            second = best;
-            best = d;
-            bj = j;
-          } else if (d < second) {
-            second = d;
-          }
+          m.add(hamming32(a.ptr<uint8_t>(i), b.ptr<uint8_t>(j)), j);
         }
-    if (bj < 0 || best > max_distance || (second < (1 << 30) && best > ratio * second)) continue;
-    if (best < best_dist_b[static_cast<std::size_t>(bj)]) {
-      best_dist_b[static_cast<std::size_t>(bj)] = best;
-      best_for_b[static_cast<std::size_t>(bj)] = i;
+    if (!m.accepted(ratio, max_distance)) continue;
+    const auto bj = static_cast<std::size_t>(m.index);
+    if (m.best < best_dist_b[bj]) {
+      best_dist_b[bj] = m.best;
+      (*best_for_b)[bj] = i;
     }
   }
+}
+
+ACSLAM_POPCOUNT_CLONES
+void bruteForce(const cv::Mat& a, const cv::Mat& b, double ratio, int max_distance, std::vector<std::pair<int, int>>* out) {
+  for (int i = 0; i < a.rows; ++i) {
+    const uint8_t* da = a.ptr<uint8_t>(i);
+    BestTwo m;
+    for (int j = 0; j < b.rows; ++j) m.add(hamming32(da, b.ptr<uint8_t>(j)), j);
+    if (m.accepted(ratio, max_distance)) out->emplace_back(i, m.index);
+  }
+}
+
+bool orbDescriptors(const cv::Mat& d) { return d.empty() || (d.type() == CV_8UC1 && d.cols == 32); }
+
+}  // namespace
+
+std::vector<std::pair<int, int>> matchOrbGuided(const cv::Mat& a, const std::vector<cv::Point2f>& predicted,
+                                                const cv::Mat& b, const std::vector<cv::KeyPoint>& bk, double radius,
+                                                double ratio, int max_distance) {
+  CV_Assert(orbDescriptors(a) && orbDescriptors(b));
+  std::vector<std::pair<int, int>> out;
+  if (a.empty() || b.empty()) return out;
+  std::vector<int> best_for_b;
+  guidedBest(a, predicted, b, bk, radius, ratio, max_distance, &best_for_b);
   for (std::size_t j = 0; j < bk.size(); ++j)
     if (best_for_b[j] >= 0) out.emplace_back(best_for_b[j], static_cast<int>(j));
   return out;
 }
 
 std::vector<std::pair<int, int>> matchOrb(const cv::Mat& a, const cv::Mat& b, double ratio, int max_distance) {
+  CV_Assert(orbDescriptors(a) && orbDescriptors(b));
   std::vector<std::pair<int, int>> out;
   if (a.empty() || b.empty()) return out;
-  cv::BFMatcher matcher(cv::NORM_HAMMING);
-  std::vector<std::vector<cv::DMatch>> knn;  // knnMatch appends: a fresh vector per call
-  matcher.knnMatch(a, b, knn, 2);
-  for (const auto& m : knn) {
-    if (m.empty() || m[0].distance > max_distance) continue;
-    if (m.size() > 1 && m[0].distance > ratio * m[1].distance) continue;
-    out.emplace_back(m[0].queryIdx, m[0].trainIdx);
-  }
+  bruteForce(a, b, ratio, max_distance, &out);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,8 +48,17 @@ class OrbExtractor {
   cv::Ptr<cv::ORB> orb_;
 };
 
-// Hamming distance of two 32-byte ORB descriptors.
-int hamming32(const uint8_t* a, const uint8_t* b);
+// Hamming distance of two 32-byte ORB descriptors (inline: the matchers' inner loop).
+inline int hamming32(const uint8_t* a, const uint8_t* b) {
+  int d = 0;
+  for (int k = 0; k < 4; ++k) {
+    uint64_t x, y;
+    std::memcpy(&x, a + 8 * k, 8);
+    std::memcpy(&y, b + 8 * k, 8);
+    d += __builtin_popcountll(x ^ y);
+  }
+  return d;
+}
 
 // Guided matching: each keypoint of `a` with a predicted pixel position (predicted[i].x >= 0)
 // is compared only with the keypoints of `b` within `radius` pixels of it; ratio test and
