@@ -290,6 +290,12 @@ TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
     if (i != 0) return;
     const Pose2D o = sim.odometry(0);
     slam.process(f.intensity, f.depth, f.stamp, &o);
+    // the per-edge cache of the D-optimality, asked between frames as the executor does
+    if (slam.tracker().keyframes().size() % 4 == 0) {
+      std::vector<Matrix6d> infos;
+      for (const auto& e : slam.tracker().edges()) infos.push_back(e.information);
+      ASSERT_EQ(slam.dOptimality(), meanEdgeDOptimality(infos)) << slam.tracker().edges().size() << " edges";
+    }
   });
   auto spin = [&]() {
     for (int k = 0; k < static_cast<int>(2 * M_PI / 0.8 / 0.01); ++k) {
@@ -323,6 +329,7 @@ TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
   EXPECT_LT(q.mse, 0.4 * blank.mse);
   EXPECT_GT(q.ncc, 0.6);
   EXPECT_EQ(slam.tracker().state(), SlamState::Ok);
+  EXPECT_GT(slam.tracker().loopClosures(), 0) << "the cache must have seen loop-closure edges";
   RecordProperty("ssim_x1000", static_cast<int>(1000 * q.ssim));
   RecordProperty("mse_x1000", static_cast<int>(1000 * q.mse));
   RecordProperty("ncc_x1000", static_cast<int>(1000 * q.ncc));

@@ -88,15 +88,17 @@ Pose2D AgentSlam::basePose() const {
 }
 
 double AgentSlam::dOptimality() const {
-  // an eigen decomposition per edge: recomputed only when the graph changed (callers ask at
-  // every control step)
-  const std::size_t edges = tracker_.edges().size();
-  if (edges == dopt_edges_ && tracker_.loopClosures() == dopt_loops_) return dopt_;
-  std::vector<Matrix6d> infos;
-  for (const auto& e : tracker_.edges()) infos.push_back(e.information);
-  dopt_ = meanEdgeDOptimality(infos);
-  dopt_edges_ = edges;
-  dopt_loops_ = tracker_.loopClosures();
+  // An eigen decomposition per edge: the tracker only appends edges and never changes an
+  // edge's information, so each edge's value is computed once (callers ask at every control
+  // step, and every keyframe adds an edge). The mean sums them in edge order, as
+  // meanEdgeDOptimality does.
+  const auto& edges = tracker_.edges();
+  if (edges.size() == edge_dopt_.size()) return dopt_;
+  for (std::size_t i = edge_dopt_.size(); i < edges.size(); ++i)
+    edge_dopt_.push_back(edgeDOptimalityFromInformation(edges[i].information));
+  double s = 0.0;
+  for (double d : edge_dopt_) s += d;
+  dopt_ = s / static_cast<double>(edge_dopt_.size());
   return dopt_;
 }
 

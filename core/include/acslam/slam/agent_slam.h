@@ -79,8 +79,7 @@ class AgentSlam {
   mutable std::size_t view_keyframes_ = 0;
   mutable int view_loops_ = -1;
   mutable double dopt_ = 0.0;
-  mutable std::size_t dopt_edges_ = 0;
-  mutable int dopt_loops_ = -1;
+  mutable std::vector<double> edge_dopt_;  // D-optimality of each tracker edge so far
 };
 
 }  // namespace acslam
