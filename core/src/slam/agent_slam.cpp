@@ -22,7 +22,8 @@ AgentSlam::AgentSlam(const PinholeCamera& camera, const Eigen::Isometry3d& base_
       mapper_(params.mapper) {}
 
 void AgentSlam::insertKeyframe(const Keyframe& k, bool lazy) {
-  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Vector3d>& pts = insert_points_;  // reused: a rebuild inserts every keyframe
+  pts.clear();
   if (params_.dense && static_cast<std::size_t>(k.id) < kf_depth_.size()) {
     const cv::Mat& d = kf_depth_[static_cast<std::size_t>(k.id)];
     for (int v = params_.dense_step / 2; v < d.rows; v += params_.dense_step)

@@ -72,6 +72,7 @@ class AgentSlam {
   cv::Mat last_depth_;
   std::vector<cv::Mat> kf_depth_;  // dense mode: the keyframes' depth images
   AgentSlamTiming timing_;
+  std::vector<Eigen::Vector3d> insert_points_;  // insertKeyframe's scratch
   std::vector<Eigen::Vector3d> inserted_at_;  // keyframe positions used in the current map
   bool rebuild_pending_ = false;
   double last_rebuild_ = -1e9;
