@@ -279,11 +279,21 @@ TEST(OctoMapper, SameTreeAsOctomapInsertPointCloud) {
     }
   }
   EXPECT_GT(leaves, 1000u);
-  // and nothing more: the incremental tree has the same leaves; the batch one covers no other
-  // volume (it may hold unpruned leaves where the reference pruned)
-  EXPECT_EQ(incremental.tree().getNumLeafNodes(), ref.getNumLeafNodes());
-  for (auto it = batch.tree().begin_leafs(); it != batch.tree().end_leafs(); ++it)
-    EXPECT_NE(ref.search(it.getCoordinate()), nullptr) << it.getCoordinate();
+  std::size_t pruned = 0;
+  for (auto it = ref.begin_leafs(); it != ref.end_leafs(); ++it) pruned += it.getDepth() < ref.getTreeDepth();
+  EXPECT_GT(pruned, 10u) << "the scene must make octomap prune";
+  // and nothing more: both trees have the reference's leaves, pruned the same, and its inner
+  // nodes' occupancy (the maximum of the children)
+  for (const OctoMapper* m : {&incremental, &batch}) {
+    EXPECT_EQ(m->tree().getNumLeafNodes(), ref.getNumLeafNodes());
+    EXPECT_EQ(m->tree().size(), ref.size());
+    for (auto it = ref.begin_tree(); it != ref.end_tree(); ++it) {
+      // search's depth 0 means the deepest level
+      const octomap::OcTreeNode* n = it.getDepth() == 0 ? m->tree().getRoot() : m->tree().search(it.getKey(), it.getDepth());
+      ASSERT_NE(n, nullptr) << it.getCoordinate() << " depth " << it.getDepth();
+      EXPECT_EQ(n->getLogOdds(), it->getLogOdds()) << it.getCoordinate() << " depth " << it.getDepth();
+    }
+  }
 }
 
 // The leaf walk that updateGrid projects with must give the grid one tree lookup per column and

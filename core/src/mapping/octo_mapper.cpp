@@ -88,7 +88,97 @@ struct BatchVoxel {
   float before = std::numeric_limits<float>::quiet_NaN();
 };
 
+// Spreads the 16 bits of v to every third bit.
+uint64_t spread3(uint64_t v) {
+  v &= 0xffff;
+  v = (v | v << 16) & 0x0000ff0000ffull;
+  v = (v | v << 8) & 0x00f00f00f00full;
+  v = (v | v << 4) & 0x0c30c30c30c3ull;
+  v = (v | v << 2) & 0x249249249249ull;
+  return v;
+}
+
+// A voxel to write, by its Morton code: sorted, the voxels of every subtree are contiguous and
+// the child index at each depth is 3 bits of the code (octomap's computeChildIdx).
+struct SortedVoxel {
+  uint64_t morton;
+  float value;      // a log-odds update, or the new log-odds (see MapTree::write)
+  uint32_t column;  // kx << 16 | ky
+  bool operator<(const SortedVoxel& o) const { return morton < o.morton; }
+};
+
+SortedVoxel sortedVoxel(const octomap::OcTreeKey& k, float value) {
+  return {spread3(k[0]) | spread3(k[1]) << 1 | spread3(k[2]) << 2, value, uint32_t{k[0]} << 16 | k[1]};
+}
+
 }  // namespace
+
+// An OcTree that writes a sorted batch of voxels in one descent: every node on the way is
+// visited once instead of once per voxel below it. The tree ends up exactly as octomap's
+// updateNode / setNodeValue (lazy_eval = false) one voxel at a time would leave it: each voxel
+// has a single update, so the order does not matter for the leaves, and a node is pruned (or
+// gets the maximum of its children) once, after its last child was written, as it would be
+// after the last update through it. Voxels octomap would skip (already at the clamping
+// threshold) leave their ancestors untouched, as there.
+class OctoMapper::Tree : public octomap::OcTree {
+ public:
+  using octomap::OcTree::OcTree;
+
+  // updates = true: each value is a log-odds update (updateNode), else the new log-odds
+  // (setNodeValue, already clamped). Appends the column of every voxel that was created or
+  // changed occupancy (what octomap's change detection reports, which stays disabled).
+  void write(const std::vector<SortedVoxel>& voxels, bool updates, std::vector<uint32_t>* changed) {
+    if (voxels.empty()) return;
+    updates_ = updates;
+    changed_ = changed;
+    bool created = false;
+    if (!root) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+      created = true;
+    }
+    writeRecurs(root, created, 0, voxels.data(), voxels.data() + voxels.size());
+  }
+
+ private:
+  bool skipped(float before, float update) const {
+    return updates_ && ((update >= 0 && before >= clamping_thres_max) || (update <= 0 && before <= clamping_thres_min));
+  }
+  // [b, e): the voxels below node (at depth), sorted; true if any was written
+  bool writeRecurs(octomap::OcTreeNode* node, bool created, unsigned depth, const SortedVoxel* b, const SortedVoxel* e) {
+    if (depth == tree_depth) {  // the voxel itself (keys are unique)
+      if (!created && skipped(node->getLogOdds(), b->value)) return false;
+      const bool occupied_before = isNodeOccupied(node);
+      if (updates_) updateNodeLogOdds(node, b->value);
+      else node->setLogOdds(b->value);
+      if (created || occupied_before != isNodeOccupied(node)) changed_->push_back(b->column);
+      return true;
+    }
+    if (!created && !nodeHasChildren(node)) {  // a pruned node: expanded if some voxel changes
+      if (std::all_of(b, e, [&](const SortedVoxel& v) { return skipped(node->getLogOdds(), v.value); })) return false;
+      expandNode(node);
+    }
+    const unsigned shift = 3 * (tree_depth - 1 - depth);
+    bool any = false;
+    for (const SortedVoxel* run = b; run != e;) {
+      const unsigned pos = static_cast<unsigned>(run->morton >> shift) & 7;
+      const SortedVoxel* end = run;
+      while (end != e && (static_cast<unsigned>(end->morton >> shift) & 7) == pos) ++end;
+      bool child_created = false;
+      if (!nodeChildExists(node, pos)) {
+        createNodeChild(node, pos);
+        child_created = true;
+      }
+      any |= writeRecurs(getNodeChild(node, pos), child_created, depth + 1, run, end);
+      run = end;
+    }
+    if (any && !pruneNode(node)) node->updateOccupancyChildren();
+    return any;
+  }
+
+  bool updates_ = true;
+  std::vector<uint32_t>* changed_ = nullptr;
+};
 
 struct OctoMapper::Scratch {
   KeyTable<uint8_t> scan;  // this scan's voxels: kEndpoint (endpoint seen), kUpdated (in free/occupied)
@@ -97,14 +187,15 @@ struct OctoMapper::Scratch {
   octomap::KeyRay ray;
   std::vector<octomap::OcTreeKey> free, occupied, ends;
   KeyTable<BatchVoxel> batch;
+  std::vector<SortedVoxel> sorted;
 };
 
 OctoMapper::OctoMapper(const OctoMapperParams& params)
-    : params_(params), tree_(std::make_unique<octomap::OcTree>(params.resolution)), scratch_(std::make_unique<Scratch>()) {
-  tree_->enableChangeDetection(true);
-}
+    : params_(params), tree_(std::make_unique<Tree>(params.resolution)), scratch_(std::make_unique<Scratch>()) {}
 
 OctoMapper::~OctoMapper() = default;
+
+const octomap::OcTree& OctoMapper::tree() const { return *tree_; }
 
 void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin_d) {
   Scratch& s = *scratch_;
@@ -166,8 +257,12 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
   computeUpdate(points, origin);
   Scratch& s = *scratch_;
   if (!lazy) {
-    for (const auto& k : s.free) tree_->updateNode(k, false, false);
-    for (const auto& k : s.occupied) tree_->updateNode(k, true, false);
+    s.sorted.clear();
+    const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
+    for (const auto& k : s.free) s.sorted.push_back(sortedVoxel(k, miss));
+    for (const auto& k : s.occupied) s.sorted.push_back(sortedVoxel(k, hit));
+    std::sort(s.sorted.begin(), s.sorted.end());
+    tree_->write(s.sorted, /*updates=*/true, &changed_columns_);
     return;
   }
   // OccupancyOcTreeBase::updateNodeLogOdds on the batch's copy of each voxel (a voxel gets at
@@ -190,27 +285,16 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
 
 void OctoMapper::finishBatch() {
   Scratch& s = *scratch_;
-  if (s.batch.size() > 0) {
-    std::vector<std::pair<uint64_t, float>> voxels;
-    voxels.reserve(s.batch.size());
-    s.batch.forEach([&](uint64_t k, const BatchVoxel& v) {
-      if (v.log_odds != v.before) voxels.emplace_back(k, v.log_odds);  // NaN != anything
-    });
-    s.batch.release();  // a rebuild's table is large; the next batch is a rebuild again
-    // sorted keys visit the tree in order (fewer cache misses than the table's hash order)
-    std::sort(voxels.begin(), voxels.end());
-    // Into an empty tree (a rebuild) every voxel is new, so octomap would report each as
-    // changed, at a hash-map node allocation per voxel; record their columns instead.
-    const bool empty = tree_->getRoot() == nullptr;
-    if (empty) {
-      tree_->enableChangeDetection(false);
-      batch_columns_.reserve(batch_columns_.size() + voxels.size());
-      for (const auto& [k, v] : voxels) batch_columns_.push_back(static_cast<uint32_t>((k & 0xffff) << 16 | ((k >> 16) & 0xffff)));
-    }
-    for (const auto& [k, v] : voxels) tree_->setNodeValue(unpack(k), v, /*lazy_eval=*/true);
-    if (empty) tree_->enableChangeDetection(true);
-  }
-  tree_->updateInnerOccupancy();
+  if (s.batch.size() == 0) return;
+  s.sorted.clear();
+  s.sorted.reserve(s.batch.size());
+  s.batch.forEach([&](uint64_t k, const BatchVoxel& v) {
+    if (v.log_odds != v.before) s.sorted.push_back(sortedVoxel(unpack(k), v.log_odds));  // NaN != anything
+  });
+  s.batch.release();  // a rebuild's table is large; the next batch is a rebuild again
+  std::sort(s.sorted.begin(), s.sorted.end());
+  tree_->write(s.sorted, /*updates=*/false, &changed_columns_);
+  if (s.sorted.capacity() > (std::size_t{1} << 16)) s.sorted = {};  // as large as the table
 }
 
 double OctoMapper::zTop() const {
@@ -350,10 +434,7 @@ void OctoMapper::ensureCovers(double x, double y) {
 std::size_t OctoMapper::updateGrid() {
   // Unique changed columns, in (kx, ky) order: the grid grows in the order they are visited, so
   // the order is part of the result. A sorted vector, not a set: a rebuild changes every column.
-  std::vector<uint32_t>& columns = batch_columns_;
-  for (auto it = tree_->changedKeysBegin(); it != tree_->changedKeysEnd(); ++it)
-    columns.push_back(uint32_t{it->first[0]} << 16 | it->first[1]);
-  tree_->resetChangeDetection();
+  std::vector<uint32_t>& columns = changed_columns_;
   std::sort(columns.begin(), columns.end());
   columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
   const std::size_t n = columns.size();
@@ -393,9 +474,8 @@ std::size_t OctoMapper::leafCount() const { return tree_->getNumLeafNodes(); }
 void OctoMapper::clear() {
   max_z_ = -1e300;
   scratch_->batch.release();
-  batch_columns_.clear();
+  changed_columns_.clear();
   tree_->clear();
-  tree_->resetChangeDetection();
   grid_ = GridMap();
 }
 

@@ -9,9 +9,10 @@
 // columns (a rebuild changes all) are recomputed by one walk over the tree's leaves in the band
 // instead of one lookup per column and height.
 // Insertion follows octomap's insertPointCloud(discretize = true) exactly (the same voxels get
-// the same updates, so the map is the same) but without its per-scan hash sets; a batch (a
-// rebuild) accumulates the log-odds of every voxel in a flat table and writes each voxel to the
-// tree once, instead of descending the tree once per voxel per scan.
+// the same updates, and the tree is pruned the same, so the map is the same) but without its
+// per-scan hash sets, and a scan's voxels are written in one sorted descent of the tree instead
+// of one descent per voxel; a batch (a rebuild) accumulates the log-odds of every voxel in a
+// flat table and writes each voxel to the tree once, instead of once per scan.
 #pragma once
 
 #include <cstdint>
@@ -54,7 +55,7 @@ class OctoMapper {
   // per_column, by one tree lookup per voxel height (the reference the walk must equal).
   GridMap reprojected(bool per_column) const;
   std::size_t leafCount() const;
-  const octomap::OcTree& tree() const { return *tree_; }
+  const octomap::OcTree& tree() const;
   // Forgets everything (used to rebuild the map after a loop closure moved the keyframes).
   void clear();
   const OctoMapperParams& params() const { return params_; }
@@ -75,13 +76,14 @@ class OctoMapper {
   void projectLeaves(uint16_t kx0, uint16_t ky0, int w, int h, uint16_t kz0, uint16_t kz1, int8_t* out) const;
 
   OctoMapperParams params_;
-  std::unique_ptr<octomap::OcTree> tree_;
+  class Tree;
+  std::unique_ptr<Tree> tree_;
   std::unique_ptr<Scratch> scratch_;
   GridMap grid_;
   double max_z_ = -1e300;
-  // Columns (kx << 16 | ky) written by a batch into an empty tree, which skips octomap's change
-  // detection: every voxel is new there, so they are exactly the columns it would report.
-  std::vector<uint32_t> batch_columns_;
+  // Columns (kx << 16 | ky) of the voxels created or changing occupancy since the last
+  // updateGrid (octomap's change detection, kept here: the tree is written in sorted batches).
+  std::vector<uint32_t> changed_columns_;
 };
 
 }  // namespace acslam
