@@ -41,6 +41,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN
 add_library(acslam_core
   core/src/config.cpp
   core/src/mapping/grid_merge.cpp
+  core/src/metrics/coverage.cpp
   core/src/metrics/map_quality.cpp
   core/src/mapping/octo_mapper.cpp
   core/src/slam/agent_slam.cpp

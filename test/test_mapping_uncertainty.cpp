@@ -7,6 +7,7 @@
 
 #include "acslam/mapping/grid_merge.h"
 #include "acslam/mapping/octo_mapper.h"
+#include "acslam/metrics/coverage.h"
 #include "acslam/metrics/map_quality.h"
 #include "acslam/errors.h"
 #include "acslam/slam/uncertainty.h"
@@ -362,6 +363,51 @@ TEST(OctoMapper, LeafWalkProjectionEqualsPerColumnLookups) {
     m.updateGrid();
     compare("rebuild");
   }
+}
+
+// The meter keeps each true free cell's map cell while the map's geometry stays: it must equal
+// the direct count at every step, also after the map grew or moved.
+TEST(CoverageMeter, EqualsTheDirectCountAsTheMapChangesAndGrows) {
+  GridMap truth(60, 40, 0.05, {-1.0, -0.5, 0.0}, 100);
+  for (int y = 5; y < 35; ++y)
+    for (int x = 3; x < 57; ++x) truth.set(x, y, 0);
+  const double free_area = 54 * 30 * truth.cellArea();
+  const Pose2D truth_in_map{0.4, -0.2, 0.3};
+  auto direct = [&](const GridMap& map, bool free_only) {
+    const double c = std::cos(truth_in_map.yaw), s = std::sin(truth_in_map.yaw);
+    long seen = 0;
+    for (int y = 0; y < truth.height(); ++y)
+      for (int x = 0; x < truth.width(); ++x) {
+        if (truth.at(x, y) != 0) continue;
+        const Point2D p = truth.cellCenter(x, y);
+        Cell k;
+        if (!map.worldToCell({truth_in_map.x + c * p.x - s * p.y, truth_in_map.y + s * p.x + c * p.y}, &k)) continue;
+        seen += map.at(k) >= 0 && (!free_only || map.at(k) < 25);
+      }
+    return std::min(100.0, 100.0 * seen * truth.cellArea() / free_area);
+  };
+  CoverageMeter meter(truth, truth_in_map, free_area);
+  EXPECT_EQ(meter(GridMap()), 0.0);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> value(-1, 100);
+  GridMap map(30, 30, 0.05, {-0.5, -0.5, 0.0});
+  for (int step = 0; step < 12; ++step) {
+    for (int k = 0; k < 200; ++k) {  // new observations
+      const int x = static_cast<int>(rng() % static_cast<unsigned>(map.width())),
+                y = static_cast<int>(rng() % static_cast<unsigned>(map.height()));
+      map.set(x, y, static_cast<int8_t>(value(rng)));
+    }
+    for (bool free_only : {false, true}) EXPECT_EQ(meter(map, free_only), direct(map, free_only)) << "step " << step;
+    if (step % 3 == 2) {  // the map grows by 10 cells to the left and below, its cells kept
+      GridMap grown(map.width() + 10, map.height() + 10, 0.05, {map.origin().x - 0.5, map.origin().y - 0.5, 0.0});
+      for (int y = 0; y < map.height(); ++y)
+        for (int x = 0; x < map.width(); ++x) grown.set(x + 10, y + 10, map.at(x, y));
+      map = grown;
+    }
+    if (step == 7) map = GridMap(map.width(), map.height(), 0.05, {0.1, 0.0, 0.2}, 0);  // moved and rotated
+  }
+  EXPECT_GT(meter(map), 5.0);
+  EXPECT_LT(meter(map), 100.0);
 }
 
 TEST(MapQuality, HandComputedImages) {

@@ -15,6 +15,7 @@
 #include "acslam/report.h"
 #include "acslam/fs_utils.h"
 #include "acslam/map_tools.h"
+#include "acslam/metrics/coverage.h"
 #include "acslam/metrics/map_quality.h"
 #include "acslam/sim/geometry.h"
 #include "acslam/sim/simulator.h"
@@ -89,30 +90,6 @@ Pose2D relative(const Pose2D& base, const Pose2D& p) {
   return {c * dx + s * dy, -s * dx + c * dy, std::remainder(p.yaw - base.yaw, 2 * M_PI)};
 }
 
-Point2D apply(const Pose2D& T, const Point2D& p) {
-  const double c = std::cos(T.yaw), s = std::sin(T.yaw);
-  return {T.x + c * p.x - s * p.y, T.y + s * p.x + c * p.y};
-}
-
-// Percentage of the reachable free floor (ground truth) that `map` (common frame) has explored:
-// its cell is known (free or occupied), as the authors count explored area (cells of value 0
-// or 100), but only over true free cells so that it cannot pass 100 %. With free_only, only
-// cells the map knows as free count (the map's agreement with the floor).
-double coverage(const GridMap& map, const GridMap& truth, const Pose2D& common_in_world, double free_area,
-                bool free_only = false) {
-  if (map.empty() || free_area <= 0) return 0.0;
-  const Pose2D world_in_common = relative(common_in_world, {0, 0, 0});
-  long seen = 0;
-  for (int y = 0; y < truth.height(); ++y)
-    for (int x = 0; x < truth.width(); ++x) {
-      if (truth.at(x, y) != 0) continue;
-      Cell c;
-      if (!map.worldToCell(apply(world_in_common, truth.cellCenter(x, y)), &c)) continue;
-      const int8_t v = map.at(c);
-      seen += v >= 0 && (!free_only || v < 25);
-    }
-  return std::min(100.0, 100.0 * seen * truth.cellArea() / free_area);
-}
 
 std::string jsonTime(double t) {
   if (t < 0) return "null";
@@ -332,6 +309,12 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     team.push_back({r.name, r.type == AgentType::Uav, relative(r0, r.pose)});
   }
   Executor executor(team, plugins, st.executor);
+  // coverage of the team's and the ground robots' maps (common frame), as the authors count
+  // explored area (known cells: 0 or 100), over the true free cells only so that it cannot pass
+  // 100 %; free_only: cells known as free (the map's agreement with the floor)
+  const Pose2D world_in_common = relative(r0, {0, 0, 0});
+  CoverageMeter team_coverage(world->ground_truth, world_in_common, world->free_area_m2);
+  CoverageMeter ground_coverage(world->ground_truth, world_in_common, world->free_area_m2);
 
   std::vector<RangeScan> scans(n);
   std::vector<std::vector<double>> ate_err(n);
@@ -416,8 +399,8 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
       for (auto& s : slam) s->updateGrid();
       const bool decided = executor.maybeDecide(t, inputs(true));
       if (decided) {
-        cov_times.update(t, coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2));
-        cov_times_ground.update(t, coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2));
+        cov_times.update(t, team_coverage(executor.teamMap()));
+        cov_times_ground.update(t, ground_coverage(executor.groundMap()));
       }
       wall_decisions += std::chrono::duration<double>(Clock::now() - td).count();
       if (decided && opt.on_cycle) opt.on_cycle(t, executor);
@@ -440,8 +423,8 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
         ++next_wp[i];
       }
     if (k % sample_every == 0 || k == steps) {
-      last_cov = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2);
-      last_cov_ground = coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2);
+      last_cov = team_coverage(executor.teamMap());
+      last_cov_ground = ground_coverage(executor.groundMap());
       if (csv) {
         csv << std::fixed << std::setprecision(2) << t << "," << std::chrono::duration<double>(Clock::now() - t0).count()
             << "," << last_cov << "," << last_cov_ground << "," << executor.iou().overlap_m2 << ","
@@ -490,9 +473,9 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   sm.duration_s = opt.duration;
   sm.rtf = opt.duration / std::max(1e-9, sm.wall_s);
   sm.free_area_m2 = world->free_area_m2;
-  sm.coverage_pct = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2);
-  sm.coverage_ground_pct = coverage(executor.groundMap(), world->ground_truth, r0, world->free_area_m2);
-  sm.coverage_free_pct = coverage(executor.teamMap(), world->ground_truth, r0, world->free_area_m2, true);
+  sm.coverage_pct = team_coverage(executor.teamMap());
+  sm.coverage_ground_pct = ground_coverage(executor.groundMap());
+  sm.coverage_free_pct = team_coverage(executor.teamMap(), /*free_only=*/true);
   cov_times.update(opt.duration, sm.coverage_pct);
   cov_times_ground.update(opt.duration, sm.coverage_ground_pct);
   sm.time_to_coverage = cov_times;
