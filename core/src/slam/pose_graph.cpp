@@ -1,5 +1,6 @@
 #include "acslam/slam/pose_graph.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -12,14 +13,53 @@ namespace {
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat66 = Eigen::Matrix<double, 6, 6>;
 
+// The increment retract() applies: T * increment(d).
+Eigen::Isometry3d increment(const Vec6& d) {
+  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+  const double a = d.tail<3>().norm();
+  if (a > 1e-12) D.linear() = Eigen::AngleAxisd(a, d.tail<3>() / a).toRotationMatrix();
+  D.translation() = d.head<3>();
+  return D;
+}
+
+// edgeError of E = Z^-1 * Ti^-1 * Tj
+Vec6 errorOf(const Eigen::Isometry3d& E) {
+  const Eigen::AngleAxisd aa(E.linear());
+  Vec6 e;
+  e.head<3>() = E.translation();
+  e.tail<3>() = aa.angle() * aa.axis();
+  return e;
+}
+
+constexpr double kStep = 1e-6;  // central differences
+
+// increment(+-kStep along axis k) at [2k] and [2k + 1]: the same for every edge and iteration
+const std::array<Eigen::Isometry3d, 12>& stepIncrements() {
+  static const std::array<Eigen::Isometry3d, 12> steps = [] {
+    std::array<Eigen::Isometry3d, 12> s;
+    for (int k = 0; k < 6; ++k) {
+      Vec6 d = Vec6::Zero();
+      d(k) = kStep;
+      s[static_cast<std::size_t>(2 * k)] = increment(d);
+      s[static_cast<std::size_t>(2 * k + 1)] = increment(-d);
+    }
+    return s;
+  }();
+  return steps;
+}
+
+// Central differences of edgeError over retract() of either pose. The products are grouped as
+// edgeError groups them ((Z^-1 * Ti^-1) * Tj), so the values are the ones the plain calls give.
 void numericJacobians(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj, const Eigen::Isometry3d& Z, Mat66* Ji,
                       Mat66* Jj) {
-  const double h = 1e-6;
+  const auto& D = stepIncrements();
+  const Eigen::Isometry3d Zinv = Z.inverse();
+  const Eigen::Isometry3d ZinvTiinv = Zinv * Ti.inverse();
   for (int k = 0; k < 6; ++k) {
-    Vec6 d = Vec6::Zero();
-    d(k) = h;
-    Ji->col(k) = (PoseGraph::edgeError(PoseGraph::retract(Ti, d), Tj, Z) - PoseGraph::edgeError(PoseGraph::retract(Ti, -d), Tj, Z)) / (2 * h);
-    Jj->col(k) = (PoseGraph::edgeError(Ti, PoseGraph::retract(Tj, d), Z) - PoseGraph::edgeError(Ti, PoseGraph::retract(Tj, -d), Z)) / (2 * h);
+    const Eigen::Isometry3d& plus = D[static_cast<std::size_t>(2 * k)];
+    const Eigen::Isometry3d& minus = D[static_cast<std::size_t>(2 * k + 1)];
+    Ji->col(k) = (errorOf(Zinv * (Ti * plus).inverse() * Tj) - errorOf(Zinv * (Ti * minus).inverse() * Tj)) / (2 * kStep);
+    Jj->col(k) = (errorOf(ZinvTiinv * (Tj * plus)) - errorOf(ZinvTiinv * (Tj * minus))) / (2 * kStep);
   }
 }
 
@@ -33,21 +73,10 @@ int PoseGraph::addNode(const Eigen::Isometry3d& pose) {
 void PoseGraph::addEdge(const Edge& e) { edges_.push_back(e); }
 
 Vec6 PoseGraph::edgeError(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj, const Eigen::Isometry3d& Z) {
-  const Eigen::Isometry3d E = Z.inverse() * Ti.inverse() * Tj;
-  const Eigen::AngleAxisd aa(E.linear());
-  Vec6 e;
-  e.head<3>() = E.translation();
-  e.tail<3>() = aa.angle() * aa.axis();
-  return e;
+  return errorOf(Z.inverse() * Ti.inverse() * Tj);
 }
 
-Eigen::Isometry3d PoseGraph::retract(const Eigen::Isometry3d& T, const Vec6& d) {
-  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-  const double a = d.tail<3>().norm();
-  if (a > 1e-12) D.linear() = Eigen::AngleAxisd(a, d.tail<3>() / a).toRotationMatrix();
-  D.translation() = d.head<3>();
-  return T * D;
-}
+Eigen::Isometry3d PoseGraph::retract(const Eigen::Isometry3d& T, const Vec6& d) { return T * increment(d); }
 
 double PoseGraph::chi2() const {
   double c = 0;
