@@ -72,6 +72,7 @@ class AgentSlam {
   cv::Mat last_depth_;
   std::vector<cv::Mat> kf_depth_;  // dense mode: the keyframes' depth images
   AgentSlamTiming timing_;
+  std::vector<Eigen::Vector3d> insert_points_;  // insertKeyframe's scratch
   std::vector<Eigen::Vector3d> inserted_at_;  // keyframe positions used in the current map
   bool rebuild_pending_ = false;
   double last_rebuild_ = -1e9;
@@ -79,8 +80,7 @@ class AgentSlam {
   mutable std::size_t view_keyframes_ = 0;
   mutable int view_loops_ = -1;
   mutable double dopt_ = 0.0;
-  mutable std::size_t dopt_edges_ = 0;
-  mutable int dopt_loops_ = -1;
+  mutable std::vector<double> edge_dopt_;  // D-optimality of each tracker edge so far
 };
 
 }  // namespace acslam
