@@ -5,7 +5,6 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
-#include <map>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -28,61 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using sim::AgentType;
-
-struct Key {
-  double* value;
-  double min, max;
-  bool integer;
-  bool* flag = nullptr;  // a boolean key instead of a number
-};
-
-std::string formatNode(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  std::ostringstream o;
-  o << n;
-  return "'" + o.str() + "'";
-}
-
-void readSection(const YAML::Node& root, const std::string& file, const std::string& section,
-                 const std::map<std::string, Key>& keys) {
-  const YAML::Node s = root[section];
-  if (!s) return;
-  const int line = s.Mark().line + 1;
-  if (!s.IsMap()) throw ConfigError(file, "line " + std::to_string(line) + ": '" + section + "' must be a map");
-  for (const auto& kv : s) {
-    const std::string key = kv.first.as<std::string>();
-    const auto it = keys.find(key);
-    const std::string where = "line " + std::to_string(kv.first.Mark().line + 1) + ": " + section + "." + key;
-    if (it == keys.end()) {
-      std::string accepted;
-      for (const auto& [k, v] : keys) accepted += (accepted.empty() ? "" : ", ") + k;
-      throw ConfigError(file, where + ": unknown key (accepted: " + accepted + ")");
-    }
-    const Key& k = it->second;
-    if (k.flag) {
-      try {
-        *k.flag = kv.second.as<bool>();
-      } catch (const YAML::Exception&) {
-        throw ConfigError(file, where + " = " + formatNode(kv.second) + ": not a boolean (true or false)");
-      }
-      continue;
-    }
-    double v = 0;
-    try {
-      v = kv.second.as<double>();
-    } catch (const YAML::Exception&) {
-      throw ConfigError(file, where + " = " + formatNode(kv.second) + ": not a number");
-    }
-    if (!(v >= k.min && v <= k.max) || (k.integer && v != std::floor(v))) {
-      std::ostringstream r;
-      r << where << " = " << formatNode(kv.second) << ": out of range [" << k.min << ", " << k.max << "]"
-        << (k.integer ? " (an integer)" : "");
-      throw ConfigError(file, r.str());
-    }
-    *k.value = v;
-  }
-}
-
 
 Pose2D relative(const Pose2D& base, const Pose2D& p) {
   const double c = std::cos(base.yaw), s = std::sin(base.yaw);
@@ -155,48 +99,6 @@ static std::string wallJson(const Summary& s) {
   o << std::setprecision(5) << "{\"slam\": " << s.wall_slam_s << ", \"decisions\": " << s.wall_decisions_s
     << ", \"cameras\": " << s.wall_cameras_s << ", \"control\": " << s.wall_control_s << ", \"other\": " << s.wall_other_s << "}";
   return o.str();
-}
-
-const std::vector<std::string>& settingsSections() {
-  static const std::vector<std::string> s = {"executor", "experiment"};
-  return s;
-}
-
-Settings parseSettings(const YAML::Node& root, const std::string& file) {
-  Settings s;
-  ExecutorParams& e = s.executor;
-  PathFollowerParams& f = e.follower;
-  readSection(root, file, "executor",
-              {{"decision_period", {&e.decision_period, 0.05, 60, false}},
-               {"replan_period", {&e.replan_period, 0.1, 600, false}},
-               {"goal_timeout", {&e.goal_timeout, 1, 1e5, false}},
-               {"progress_window", {&e.progress_window, 1, 1e5, false}},
-               {"progress_min", {&e.progress_min, 0, 100, false}},
-               {"blacklist_expiry", {&e.blacklist_expiry, 0, 1e6, false}},
-               {"min_goal_distance", {&e.min_goal_distance, 0, 100, false}},
-               {"explored_radius", {&e.explored_radius, 0, 100, false}},
-               {"turn_rate", {&e.turn_rate, 0.05, 1.5, false}},
-               {"share_frontiers", {nullptr, 0, 0, false, &e.share_frontiers}},
-               {"plan_on_local_map", {nullptr, 0, 0, false, &e.plan_on_local_map}},
-               {"laser_layer_range", {&e.laser_layer_range, 0, 100, false}},
-               {"max_speed", {&f.max_speed, 0.01, 0.5, false}},
-               {"max_turn_rate", {&f.max_turn_rate, 0.05, 1.5, false}},
-               {"lookahead", {&f.lookahead, 0.05, 10, false}},
-               {"goal_tolerance", {&f.goal_tolerance, 0.01, 10, false}},
-               {"stop_distance", {&f.stop_distance, 0, 5, false}},
-               {"slow_distance", {&f.slow_distance, 0, 10, false}}});
-  double features = s.orb_features;
-  readSection(root, file, "experiment",
-              {{"control_rate", {&s.control_rate, 1, 100, false}},
-               {"slam_rate", {&s.slam_rate, 0.5, 10, false}},
-               {"orb_features", {&features, 50, 5000, true}},
-               {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
-               {"uav_speed", {&s.uav_speed, 0.05, 10, false}},
-               {"sample_period", {&s.sample_period, 0.1, 3600, false}}});
-  s.orb_features = static_cast<int>(features);
-  if (f.slow_distance < f.stop_distance)
-    throw ConfigError(file, "executor.slow_distance must be >= executor.stop_distance");
-  return s;
 }
 
 std::string Summary::benchJson() const {

@@ -12,32 +12,13 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "acslam/exploration/executor.h"
+#include "acslam/experiment/settings.h"
 #include "acslam/sim/world.h"
 
 namespace acslam {
 class AgentSlam;
 namespace experiment {
-
-// Settings of a method preset outside the plugin slots: the `executor:` and `experiment:`
-// sections of the YAML.
-struct Settings {
-  ExecutorParams executor;
-  double control_rate = 20.0;      // Hz of the path follower
-  double slam_rate = 5.0;          // Hz of SLAM on the 10 Hz camera
-  int orb_features = 300;
-  double lawnmower_spacing = 2.0;  // m between the UAV's lines
-  double uav_speed = 1.0;          // m/s
-  double sample_period = 5.0;      // s between rows of timeseries.csv
-};
-
-// Reads the two sections of `root` (either may be absent); throws ConfigError naming the
-// file, section, key and value for an unknown key or a value out of range.
-Settings parseSettings(const YAML::Node& root, const std::string& file);
-// The top-level sections parseSettings() owns (for ConfigOptions::extra_sections).
-const std::vector<std::string>& settingsSections();
 
 // What on_cycle may read of one agent's SLAM (e.g. to visualise its pose and pose graph).
 struct AgentSlamView {
