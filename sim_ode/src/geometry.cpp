@@ -37,6 +37,33 @@ std::string fmt(double v) {
 
 }  // namespace
 
+RasterExtent rasterExtent(const WorldSpec& spec) {
+  const double res = spec.resolution;
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const Box& b : spec.boxes) {
+    // exact extents of the rotated footprint
+    const double c = std::fabs(std::cos(b.yaw)), s = std::fabs(std::sin(b.yaw));
+    const double ex = 0.5 * (c * b.size[0] + s * b.size[1]), ey = 0.5 * (s * b.size[0] + c * b.size[1]);
+    x0 = std::min(x0, b.center[0] - ex);
+    x1 = std::max(x1, b.center[0] + ex);
+    y0 = std::min(y0, b.center[1] - ey);
+    y1 = std::max(y1, b.center[1] + ey);
+  }
+  for (const RobotSpec& r : spec.robots) {
+    x0 = std::min(x0, r.pose.x);
+    x1 = std::max(x1, r.pose.x);
+    y0 = std::min(y0, r.pose.y);
+    y1 = std::max(y1, r.pose.y);
+  }
+  const double margin = 0.5;
+  RasterExtent e;
+  e.origin_x = std::floor((x0 - margin) / res) * res;
+  e.origin_y = std::floor((y0 - margin) / res) * res;
+  e.width = std::ceil((x1 + margin - e.origin_x) / res);
+  e.height = std::ceil((y1 + margin - e.origin_y) / res);
+  return e;
+}
+
 WorldGeometry::WorldGeometry(const WorldSpec& spec)
     : wall_height_(spec.wall_height), wall_texture_(spec.texture), floor_texture_(spec.floor_texture),
       boxes_(spec.boxes) {
@@ -55,29 +82,21 @@ WorldGeometry::WorldGeometry(const WorldSpec& spec)
     oy_ = map.origin().y;
     w_ = map.width();
     h_ = map.height();
+    if (!(static_cast<double>(w_) * h_ <= kMaxRasterCells))
+      throw WorldError("world " + spec.file + ": key 'map' = '" + spec.map_path + "' is " + std::to_string(w_) + " x " +
+                       std::to_string(h_) + " cells, more than the limit of " + fmt(kMaxRasterCells) + " cells");
   } else {
+    const RasterExtent e = rasterExtent(spec);
     res_ = spec.resolution;
-    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-    for (const Box& b : boxes_) {
-      // exact extents of the rotated footprint
-      const double c = std::fabs(std::cos(b.yaw)), s = std::fabs(std::sin(b.yaw));
-      const double ex = 0.5 * (c * b.size[0] + s * b.size[1]), ey = 0.5 * (s * b.size[0] + c * b.size[1]);
-      x0 = std::min(x0, b.center[0] - ex);
-      x1 = std::max(x1, b.center[0] + ex);
-      y0 = std::min(y0, b.center[1] - ey);
-      y1 = std::max(y1, b.center[1] + ey);
-    }
-    for (const RobotSpec& r : spec.robots) {
-      x0 = std::min(x0, r.pose.x);
-      x1 = std::max(x1, r.pose.x);
-      y0 = std::min(y0, r.pose.y);
-      y1 = std::max(y1, r.pose.y);
-    }
-    const double margin = 0.5;
-    ox_ = std::floor((x0 - margin) / res_) * res_;
-    oy_ = std::floor((y0 - margin) / res_) * res_;
-    w_ = static_cast<int>(std::ceil((x1 + margin - ox_) / res_));
-    h_ = static_cast<int>(std::ceil((y1 + margin - oy_) / res_));
+    ox_ = e.origin_x;
+    oy_ = e.origin_y;
+    if (!(e.width * e.height <= kMaxRasterCells))
+      throw WorldError("world " + spec.file + ": the boxes and robots span " + fmt(e.width * res_) + " x " +
+                       fmt(e.height * res_) + " m from (" + fmt(ox_) + ", " + fmt(oy_) + "): at key 'resolution' = " +
+                       fmt(res_) + " that is a raster of " + fmt(e.width) + " x " + fmt(e.height) +
+                       " cells, more than the limit of " + fmt(kMaxRasterCells) + " cells");
+    w_ = static_cast<int>(e.width);
+    h_ = static_cast<int>(e.height);
   }
   const std::size_t n = static_cast<std::size_t>(w_) * h_;
   wall_.assign(n, 0);

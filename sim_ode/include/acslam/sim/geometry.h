@@ -17,6 +17,17 @@ struct Bounds {
   double min_x = 0, min_y = 0, max_x = 0, max_y = 0;
 };
 
+// The raster of a world without a map: the bounding box of its boxes and robots plus a 0.5 m
+// margin, in cells of the world's resolution (doubles: a far-away box gives a huge count).
+struct RasterExtent {
+  double origin_x = 0, origin_y = 0;
+  double width = 0, height = 0;  // cells
+};
+RasterExtent rasterExtent(const WorldSpec& spec);
+// WorldGeometry refuses larger rasters with a WorldError (about 1 GB of raster layers; e.g.
+// 250 x 250 m at the default 0.05 m).
+constexpr double kMaxRasterCells = 25e6;
+
 class WorldGeometry {
  public:
   explicit WorldGeometry(const WorldSpec& spec);
