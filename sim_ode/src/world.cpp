@@ -49,7 +49,10 @@ class Reader {
     if (!node_.IsMap()) fail(path_.empty() ? "the world" : path_, node_, "must be a mapping");
     std::set<std::string> seen;
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())  // a list or mapping as a key ('{[a]: 1}', '? {a: 1}')
+        throw WorldError(file_ + ": line " + std::to_string(kv.first.Mark().line + 1) + ": key " + show(kv.first) +
+                         (path_.empty() ? "" : " of " + path_) + " is not a name; accepted keys: " + join(accepted_));
+      const std::string k = kv.first.Scalar();
       if (!seen.insert(k).second) fail(key(k), kv.second, "is given twice");
       bool ok = false;
       for (const auto& a : accepted_) ok |= a == k;
