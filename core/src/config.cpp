@@ -119,8 +119,9 @@ PipelineConfig parseConfig(const std::string& text, const std::string& file,
   std::map<std::string, YAML::Node> top;
   std::map<std::string, int> top_line;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
     const int line = lineOf(kv.first);
+    if (!kv.first.IsScalar()) fail(file, line, "a top-level key is " + describe(kv.first) + ", not a name (a slot or an id)");
+    const std::string key = kv.first.Scalar();
     if (top.count(key))
       fail(file, line, "duplicate id '" + key + "' (first defined at line " + std::to_string(top_line[key]) + ")");
     top[key] = kv.second;
@@ -181,7 +182,9 @@ PipelineConfig parseConfig(const std::string& text, const std::string& file,
       std::map<std::string, YAML::Node> keys;
       std::vector<std::pair<std::string, int>> order;
       for (const auto& kv : block) {
-        const std::string k = kv.first.as<std::string>();
+        if (!kv.first.IsScalar())
+          fail(file, lineOf(kv.first), "id '" + id + "': a key is " + describe(kv.first) + ", not a parameter name");
+        const std::string k = kv.first.Scalar();
         if (keys.count(k)) fail(file, lineOf(kv.first), "id '" + id + "': duplicate key '" + k + "'");
         keys[k] = kv.second;
         order.emplace_back(k, lineOf(kv.first));
