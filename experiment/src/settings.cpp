@@ -17,11 +17,12 @@ struct Key {
   bool* flag = nullptr;  // a boolean key instead of a number
 };
 
+// One line (flow style), as errors are.
 std::string formatNode(const YAML::Node& n) {
   if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  std::ostringstream o;
-  o << n;
-  return "'" + o.str() + "'";
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return "'" + std::string(e.c_str()) + "'";
 }
 
 void readSection(const YAML::Node& root, const std::string& file, const std::string& section,
@@ -31,7 +32,10 @@ void readSection(const YAML::Node& root, const std::string& file, const std::str
   const int line = s.Mark().line + 1;
   if (!s.IsMap()) throw ConfigError(file, "line " + std::to_string(line) + ": '" + section + "' must be a map");
   for (const auto& kv : s) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())
+      throw ConfigError(file, "line " + std::to_string(kv.first.Mark().line + 1) + ": " + section + ": key " +
+                                  formatNode(kv.first) + " is not a name");
+    const std::string key = kv.first.Scalar();
     const auto it = keys.find(key);
     const std::string where = "line " + std::to_string(kv.first.Mark().line + 1) + ": " + section + "." + key;
     if (it == keys.end()) {
@@ -72,6 +76,10 @@ const std::vector<std::string>& settingsSections() {
 }
 
 Settings parseSettings(const YAML::Node& root, const std::string& file) {
+  // a list or a scalar has no sections (and yaml-cpp throws BadSubscript on a scalar's [])
+  if (root && !root.IsNull() && !root.IsMap())
+    throw ConfigError(file, "line " + std::to_string(root.Mark().line + 1) + ": the file must be a mapping of " +
+                                "sections, got " + formatNode(root));
   Settings s;
   ExecutorParams& e = s.executor;
   PathFollowerParams& f = e.follower;
