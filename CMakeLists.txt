@@ -182,6 +182,12 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
     target_link_libraries(${t} acslam_sim acslam_core ${OpenCV_LIBS} gtest_main)
   endforeach()
+  # The fuzz targets' regression inputs (test/fixtures/fuzz), through fuzz/fuzz_targets.h.
+  catkin_add_gtest(test_fuzz_regressions test/test_fuzz_regressions.cpp)
+  target_compile_definitions(test_fuzz_regressions PRIVATE ${ACSLAM_TEST_DEFS})
+  target_include_directories(test_fuzz_regressions PRIVATE fuzz)
+  target_compile_options(test_fuzz_regressions PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(test_fuzz_regressions acslam_experiment acslam_sim acslam_core yaml-cpp gtest_main)
   # Through pluginlib (needs the package environment, no master) and through the CLI binary.
   foreach(t test_plugin_conformance test_cli test_campaign test_ros_conversions)
     catkin_add_gtest(${t} test/${t}.cpp)

@@ -1,0 +1,132 @@
+// Regression inputs of the fuzz targets (fuzz/fuzz_targets.h): every file of
+// test/fixtures/fuzz/<target>/ (inputs that once crashed a parser or made it throw something else
+// than acslam::Error) goes through the same target function as under libFuzzer. Each must return
+// or throw acslam::Error, which the function reports as kAccepted / kRejected.
+#include <dirent.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fuzz_targets.h"
+#include "test_helpers.h"
+
+namespace acslam_fuzz {
+// gtest prints the parameter of a failing test with this
+inline void PrintTo(const Target& t, std::ostream* os) { *os << t.name; }
+}  // namespace acslam_fuzz
+
+namespace {
+
+std::vector<std::string> filesIn(const std::string& dir) {
+  std::vector<std::string> out;
+  if (DIR* d = ::opendir(dir.c_str())) {
+    while (const dirent* e = ::readdir(d))
+      if (e->d_name[0] != '.') out.push_back(dir + "/" + e->d_name);
+    ::closedir(d);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+class FuzzRegressions : public ::testing::TestWithParam<acslam_fuzz::Target> {};
+
+TEST_P(FuzzRegressions, EveryFixtureReturnsOrThrowsAcslamError) {
+  const acslam_fuzz::Target& target = GetParam();
+  for (const std::string& file : filesIn(acslam_test::sourceDir() + "/test/fixtures/fuzz/" + target.name)) {
+    SCOPED_TRACE(file);
+    const std::string bytes = acslam_test::readFile(file);
+    int result = -1;
+    try {
+      result = target.run(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "target " << target.name << " threw " << typeid(e).name() << " (not acslam::Error): "
+                    << e.what();
+    } catch (...) {
+      ADD_FAILURE() << "target " << target.name << " threw a non-std exception";
+    }
+    if (result != -1) {
+      EXPECT_TRUE(result == acslam_fuzz::kAccepted || result == acslam_fuzz::kRejected);
+    }
+  }
+}
+
+// The fixtures are where the test looks (a wrong path would pass vacuously).
+TEST(FuzzRegressionsSetup, FixturesArePresent) {
+  for (const char* t : {"world", "config", "settings"})
+    EXPECT_FALSE(filesIn(acslam_test::sourceDir() + "/test/fixtures/fuzz/" + t).empty()) << t;
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegressions, ::testing::ValuesIn(acslam_fuzz::targets()),
+                         [](const ::testing::TestParamInfo<acslam_fuzz::Target>& i) { return std::string(i.param.name); });
+
+// The seeds are valid inputs: the repository's own worlds, presets and maps are accepted.
+TEST(FuzzTargets, RepositoryFilesAreAccepted) {
+  const std::string root = acslam_test::sourceDir();
+  auto run = [](int (*f)(const uint8_t*, std::size_t), const std::string& bytes) {
+    return f(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+  };
+  for (const char* w : {"empty_room", "two_rooms", "house"}) {
+    SCOPED_TRACE(w);
+    const std::string file = root + "/worlds/" + w + ".yaml";
+    EXPECT_NO_THROW(acslam::sim::openWorld(acslam::sim::parseWorld(acslam_test::readFile(file), file)));
+  }
+  for (const char* m : {"ours", "mexp", "dcm"}) {
+    SCOPED_TRACE(m);
+    const std::string text = acslam_test::readFile(root + "/config/methods/" + m + ".yaml");
+    EXPECT_EQ(run(acslam_fuzz::fuzzSettings, text), acslam_fuzz::kAccepted);
+    // accepted with the launcher's options; the frontier tool's options reject the sections
+    EXPECT_EQ(run(acslam_fuzz::fuzzConfig, text), acslam_fuzz::kRejected);
+    EXPECT_NO_THROW(acslam::parseConfig(text, m, acslam_fuzz::packageCatalog(),
+                                        {{"executor", "experiment"}, {"frontier_detectors", "goal_allocators", "path_planners"}}));
+  }
+  const std::string map = "image: map.img\nresolution: 0.05\norigin: [0, 0, 0]\n" +
+                          std::string(acslam_fuzz::kImageSeparator) + acslam_test::readFile(root + "/maps/demo_house.pgm");
+  EXPECT_EQ(run(acslam_fuzz::fuzzMap, map), acslam_fuzz::kAccepted);
+  EXPECT_EQ(run(acslam_fuzz::fuzzMap, "image: map.img\nresolution: 0.05\norigin: [0, 0, 0]\n"), acslam_fuzz::kRejected);
+}
+
+// The raster limit of worlds without a map (a far box once overflowed the int cell counts or
+// asked for petabytes; a box 1000 km away is refused quickly with or without the limit).
+TEST(FuzzTargets, HugeWorldRasterIsAWorldError) {
+  acslam::sim::WorldSpec spec = acslam::sim::parseWorld(
+      "name: far\nresolution: 0.05\nboxes:\n  - {center: [1e6, 1e6, 0.5], size: [1, 1, 1]}\n"
+      "robots:\n  - {name: robot_0, pose: [0, 0, 0]}\n", "far.yaml");
+  try {
+    acslam::sim::openWorld(spec);
+    FAIL() << "no error for a 2e7 x 2e7 raster";
+  } catch (const acslam::WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("far.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("limit"), std::string::npos) << e.what();
+  }
+}
+
+// What the fixed parsers say about a key that is a list or a mapping: the file and line.
+template <class F>
+std::string errorOf(F f) {
+  try {
+    f();
+  } catch (const acslam::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(FuzzTargets, NonScalarKeysAreNamedErrors) {
+  EXPECT_EQ(errorOf([] { acslam::sim::parseWorld("name: w\nrobots: []\n[a]: 1\n", "w.yaml"); }),
+            "world w.yaml: line 3: key '[a]' is not a name; accepted keys: name, description, map, wall_height, "
+            "texture, floor_texture, resolution, odometry_noise, camera, boxes, robots, faults");
+  EXPECT_EQ(errorOf([] {
+              acslam::parseConfig("frontier_detectors: [a]\n? [x]\n: 1\n", "c.yaml", acslam_fuzz::packageCatalog());
+            }),
+            "c.yaml:2: a top-level key is a list, not a name (a slot or an id)");
+  EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("executor:\n  {a: 1}: 2\n"), "s.yaml"); }),
+            "s.yaml: line 2: executor: key '{a: 1}' is not a name");
+  EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("text"), "s.yaml"); }),
+            "s.yaml: line 1: the file must be a mapping of sections, got 'text'");
+}
+
+}  // namespace
