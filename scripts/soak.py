@@ -119,6 +119,7 @@ def main(argv):
     for r in runs:  # a soak always runs afresh
         campaign.shutil.rmtree(r.final, ignore_errors=True)
         campaign.shutil.rmtree(r.failed, ignore_errors=True)
+        campaign.clean_stale(r.parent)  # temporary folders of an interrupted soak
     counts = {"crashes": 0, "hangs": 0, "nans": 0, "stuck": 0, "low_coverage": 0}
     records = []
     progress = campaign.Progress(len(runs), 0, args.jobs)

@@ -354,4 +354,8 @@ TEST(ExperimentCli, UnwritableOutputOrFullDiskFailsBeforeTheRun) {
   EXPECT_TRUE(has(r.out, "KiB free on the file system of '" + dir + "/run'")) << r.out;
   EXPECT_FALSE(has(r.out, "t = 30 / 30 s")) << "the run started";
   EXPECT_EQ(readFile(dir + "/run/summary.json"), before);
+  r = runCommand("ACSLAM_MIN_FREE_MB=lots " + exp + world + " --out " + dir + "/run");
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "ACSLAM_MIN_FREE_MB = 'lots': not a whole number of MB")) << r.out;
+  EXPECT_EQ(readFile(dir + "/run/summary.json"), before);
 }

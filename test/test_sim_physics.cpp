@@ -236,6 +236,9 @@ TEST(Faults, BadFaultsNameTheKeyAndValue) {
     const std::string e = worldError(room(robots, "faults:\n" + fault));
     EXPECT_NE(e.find(needle), std::string::npos) << needle << "\n" << e;
   }
+  const std::string not_list = worldError(room(robots, "faults: {type: unresponsive}\n"));
+  EXPECT_NE(not_list.find("key 'faults' = "), std::string::npos) << not_list;
+  EXPECT_NE(not_list.find("must be a list of faults"), std::string::npos) << not_list;
   // a faults file
   const std::string dir = makeTempDir();
   writeFile(dir + "/f.yaml", "faults:\n  - {type: unresponsive, agent: b, start: 1, duration: 2}\n");

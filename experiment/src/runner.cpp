@@ -282,8 +282,14 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   if (!opt.out.empty()) {
     makeDirectories(opt.out);
     // a run writes a few MB; ACSLAM_MIN_FREE_MB overrides the 20 MB asked for
-    const char* min_free = std::getenv("ACSLAM_MIN_FREE_MB");
-    requireFreeSpace(opt.out, (min_free ? std::strtoull(min_free, nullptr, 10) : 20ull) << 20);
+    unsigned long long min_free_mb = 20;
+    if (const char* env = std::getenv("ACSLAM_MIN_FREE_MB")) {
+      char* end = nullptr;
+      min_free_mb = std::strtoull(env, &end, 10);
+      if (!*env || *end || min_free_mb > (1ull << 40))
+        throw Error(std::string("environment: ACSLAM_MIN_FREE_MB = '") + env + "': not a whole number of MB");
+    }
+    requireFreeSpace(opt.out, min_free_mb << 20);
   }
   std::ofstream csv;
   const std::string csv_path = opt.out + "/timeseries.csv", csv_part = csv_path + ".part";

@@ -177,9 +177,11 @@ LaserSpec readLaser(const std::string& file, const YAML::Node& n, const std::str
 
 }  // namespace
 
-static std::vector<Fault> readFaults(const std::string& file, const YAML::Node& list, const std::vector<RobotSpec>& robots,
-                              const std::string& kind) {
-  if (!list.IsSequence()) Reader(file, YAML::Node(YAML::NodeType::Map), "", {}, kind).fail("faults", list, "must be a list of faults");
+// The `faults:` list of the mapping `parent` reads (a world file or a faults file).
+static std::vector<Fault> readFaults(const std::string& file, const Reader& parent, const std::vector<RobotSpec>& robots,
+                                     const std::string& kind) {
+  const YAML::Node list = parent.get("faults");
+  if (!list.IsSequence()) parent.fail("faults", list, "must be a list of faults");
   std::vector<Fault> faults;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = "faults[" + std::to_string(i) + "]";
@@ -308,7 +310,7 @@ WorldSpec parseWorld(const std::string& text, const std::string& file) {
     if (rb.has("laser")) rs.laser = readLaser(file, robots[i]["laser"], path + ".laser", rs.laser);
     w.robots.push_back(rs);
   }
-  if (r.has("faults")) w.faults = readFaults(file, r.get("faults"), w.robots, "world");
+  if (r.has("faults")) w.faults = readFaults(file, r, w.robots, "world");
   return w;
 }
 
@@ -326,7 +328,7 @@ std::vector<Fault> loadFaults(const std::string& path, const std::vector<RobotSp
   if (!root || root.IsNull()) throw WorldError("faults " + path + ": the file is empty");
   Reader r(path, root, "", {"faults"}, "faults");
   if (!r.has("faults")) throw WorldError("faults " + path + ": missing key 'faults' (a list of faults)");
-  return readFaults(path, r.get("faults"), robots, "faults");
+  return readFaults(path, r, robots, "faults");
 }
 
 WorldSpec loadWorld(const std::string& path) {
