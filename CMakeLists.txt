@@ -19,7 +19,7 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp roslib pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs rosgraph_msgs
-  tf2_msgs)
+  tf2_msgs message_generation actionlib actionlib_msgs move_base_msgs)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
@@ -29,11 +29,17 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED tinyxml2)
 pkg_check_modules(ODE REQUIRED ode)  # ODE has no CMake config; Debian builds it in double precision
 
+# messages and actions of the distributed nodes (msg/, action/)
+add_message_files(DIRECTORY msg FILES Frontier.msg FrontierArray.msg SlamStatus.msg AgentStatus.msg PoseGraphNode.msg
+                  PoseGraphEdge.msg PoseGraph.msg GoalCandidate.msg)
+add_action_files(DIRECTORY action FILES MergePoints.action ChooseGoals.action)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
+
 catkin_package(
   INCLUDE_DIRS core/include plugins/include ros/include sim_ode/include experiment/include
   LIBRARIES acslam_core acslam_plugin_algorithms acslam_ros acslam_sim acslam_experiment
   CATKIN_DEPENDS roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs
-                 rosgraph_msgs tf2_msgs)
+                 rosgraph_msgs tf2_msgs message_runtime actionlib actionlib_msgs move_base_msgs)
 
 set(ACSLAM_WARNINGS -Wall -Wextra)
 if(ACSLAM_WERROR)
@@ -62,6 +68,7 @@ add_library(acslam_core
   core/src/slam/uncertainty.cpp
   core/src/exploration/assignment.cpp
   core/src/exploration/executor.cpp
+  core/src/exploration/goal_server.cpp
   core/src/exploration/map_measures.cpp
   core/src/exploration/path_follower.cpp
   core/src/frontier_pipeline.cpp
@@ -172,7 +179,7 @@ if(CATKIN_ENABLE_TESTING)
       ACSLAM_SHARED_DIR="${ACSLAM_REAL_SOURCE_DIR}/../shared")
   # Algorithm tests: plain gtest, no ROS master, no pluginlib.
   foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty test_pose_graph
-            test_exploration_plugins test_executor test_baseline_plugins)
+            test_exploration_plugins test_executor test_baseline_plugins test_distributed_core)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})

@@ -186,13 +186,47 @@ std::string Summary::toJson() const {
   return o.str();
 }
 
-Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugins, std::ostream& progress) {
-  auto world = sim::openWorld(opt.world);
-  for (auto& r : world->spec.robots) {
+void configureCameras(std::vector<sim::RobotSpec>& robots, const Settings& st) {
+  for (auto& r : robots) {
     r.camera.depth_noise = 0.0012;
     r.camera.rate_hz = st.slam_rate;  // render only the frames the SLAM uses
     if (r.type == AgentType::Uav) r.camera.max_range = 8.0;  // from 5 m the floor is beyond 5 m
   }
+}
+
+AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st) {
+  AgentSlamParams p;
+  p.orb.features = st.orb_features;
+  p.tracker.reanchor_after_frames = static_cast<int>(std::lround(5.0 * st.slam_rate));  // 5 s of LOST
+  if (r.type == AgentType::Uav) {
+    // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude
+    p.mapper.z_min = 1.0 - r.altitude;  // the paper: the UAV ignores features below 1 m
+    p.mapper.z_max = 100.0 - r.altitude;
+    p.mapper.max_range = 8.0;
+    p.mapper.resolution = 0.10;
+  }
+  return p;
+}
+
+Pose2D commonFrameOf(const std::vector<sim::RobotSpec>& robots) {
+  for (const auto& r : robots)
+    if (r.type == AgentType::Ground) return r.pose;
+  return {};
+}
+
+std::vector<AgentSpec> teamOf(const std::vector<sim::RobotSpec>& robots, const std::string& world_file) {
+  bool ground = false;
+  for (const auto& r : robots) ground = ground || r.type == AgentType::Ground;
+  if (!ground) throw ConfigError(world_file, "the world has no ground robot to explore with");
+  const Pose2D r0 = commonFrameOf(robots);
+  std::vector<AgentSpec> team;
+  for (const auto& r : robots) team.push_back({r.name, r.type == AgentType::Uav, relative(r0, r.pose)});
+  return team;
+}
+
+Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugins, std::ostream& progress) {
+  auto world = sim::openWorld(opt.world);
+  configureCameras(world->spec.robots, st);
   sim::Simulator simulator(*world, {0.01, opt.seed});
   if (!opt.faults.empty()) simulator.setFaults(sim::loadFaults(opt.faults, world->spec.robots));
   const std::size_t n = simulator.agents();
@@ -209,17 +243,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   std::vector<std::unique_ptr<AgentSlam>> slam;
   for (std::size_t i = 0; i < n; ++i) {
     const auto& r = simulator.robot(i);
-    AgentSlamParams p;
-    p.orb.features = st.orb_features;
-    p.tracker.reanchor_after_frames = static_cast<int>(std::lround(5.0 * st.slam_rate));  // 5 s of LOST
-    if (r.type == AgentType::Uav) {
-      // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude
-      p.mapper.z_min = 1.0 - r.altitude;  // the paper: the UAV ignores features below 1 m
-      p.mapper.z_max = 100.0 - r.altitude;
-      p.mapper.max_range = 8.0;
-      p.mapper.resolution = 0.10;
-    }
-    slam.push_back(std::make_unique<AgentSlam>(sim::pinholeCamera(r.camera), sim::baseToCamera(r), p));
+    slam.push_back(std::make_unique<AgentSlam>(sim::pinholeCamera(r.camera), sim::baseToCamera(r), slamParams(r, st)));
     team.push_back({r.name, r.type == AgentType::Uav, relative(r0, r.pose)});
   }
   Executor executor(team, plugins, st.executor);

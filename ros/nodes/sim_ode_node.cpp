@@ -2,7 +2,12 @@
 //
 // Parameters: ~world (world YAML, required), ~seed (1), ~rtf (real-time factor to pace to;
 // 0 = as fast as possible; default 1), ~tf_rate (Hz, sim time, 50), ~odom_rate (50),
-// ~uav_pattern (true: UAVs fly a lawnmower over the world), ~uav_spacing (2.0 m), ~uav_speed (1.0 m/s).
+// ~uav_pattern (true: UAVs fly a lawnmower over the world), ~uav_spacing (2.0 m), ~uav_speed (1.0 m/s),
+// ~camera_rate (Hz; 0 = the world file's), ~depth_noise (m at 1 m; < 0 = the world file's),
+// ~uav_camera_range (m; 0 = the world file's): the distributed launch sets the lockstep
+// experiment's values (5 Hz, 0.0012, 8 m).
+// Also <robot>/ground_truth (nav_msgs/Odometry in the world frame `map`, at ~odom_rate): for
+// metrics only (the experiment monitor); no algorithm node subscribes to it.
 // Publishes /clock every step (10 ms of sim time); tf: map -> <robot>/odom (spawn pose, static),
 // <robot>/odom -> <robot>/base_link (wheel odometry), <robot>/base_link -> <robot>/camera_link
 // -> <robot>/camera_optical_frame (static); <robot>/odom (nav_msgs/Odometry);
@@ -40,7 +45,7 @@ geometry_msgs::TransformStamped transform(const std::string& parent, const std::
 }
 
 struct AgentIo {
-  ros::Publisher odom, depth, depth_info, rgb, rgb_info, scan;
+  ros::Publisher odom, truth, depth, depth_info, rgb, rgb_info, scan;
   ros::Subscriber cmd;
   std::vector<acslam::Point2D> pattern;
   std::size_t next_wp = 0;
@@ -67,6 +72,10 @@ int main(int argc, char** argv) {
   pnh.param("uav_pattern", uav_pattern, true);
   pnh.param("uav_spacing", spacing, 2.0);
   pnh.param("uav_speed", uav_speed, 1.0);
+  double camera_rate = 0.0, depth_noise = -1.0, uav_range = 0.0;
+  pnh.param("camera_rate", camera_rate, 0.0);
+  pnh.param("depth_noise", depth_noise, -1.0);
+  pnh.param("uav_camera_range", uav_range, 0.0);
   struct Check {
     const char* name;
     double value;
@@ -75,7 +84,9 @@ int main(int argc, char** argv) {
   };
   for (const Check& c : {Check{"seed", static_cast<double>(seed), seed >= 0, ">= 0"}, Check{"rtf", rtf, rtf >= 0, ">= 0"},
                          Check{"tf_rate", tf_rate, tf_rate > 0, "> 0"}, Check{"odom_rate", odom_rate, odom_rate > 0, "> 0"},
-                         Check{"uav_spacing", spacing, spacing > 0, "> 0"}, Check{"uav_speed", uav_speed, uav_speed > 0, "> 0"}}) {
+                         Check{"uav_spacing", spacing, spacing > 0, "> 0"}, Check{"uav_speed", uav_speed, uav_speed > 0, "> 0"},
+                         Check{"camera_rate", camera_rate, camera_rate >= 0 && camera_rate <= 100, "in [0, 100]"},
+                         Check{"uav_camera_range", uav_range, uav_range >= 0, ">= 0"}}) {
     if (!c.ok) {
       ROS_FATAL("sim_ode: parameter ~%s = %g must be %s", c.name, c.value, c.rule);
       return 2;
@@ -88,6 +99,11 @@ int main(int argc, char** argv) {
     ROS_FATAL("sim_ode: %s", e.what());
     return 2;
   }
+  for (auto& r : world->spec.robots) {
+    if (camera_rate > 0) r.camera.rate_hz = camera_rate;
+    if (depth_noise >= 0) r.camera.depth_noise = depth_noise;
+    if (uav_range > 0 && r.type == acslam::sim::AgentType::Uav) r.camera.max_range = uav_range;
+  }
   acslam::sim::Simulator sim(*world, {0.01, static_cast<uint64_t>(seed)});
   ros::Publisher clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
   tf2_ros::TransformBroadcaster tf;
@@ -99,6 +115,7 @@ int main(int argc, char** argv) {
     const std::string ns = r.name + "/";
     AgentIo& a = io[i];
     a.odom = nh.advertise<nav_msgs::Odometry>(ns + "odom", 50);
+    a.truth = nh.advertise<nav_msgs::Odometry>(ns + "ground_truth", 50);
     a.depth = nh.advertise<sensor_msgs::Image>(ns + "camera/depth/image_raw", 2);
     a.depth_info = nh.advertise<sensor_msgs::CameraInfo>(ns + "camera/depth/camera_info", 2);
     a.rgb = nh.advertise<sensor_msgs::Image>(ns + "camera/rgb/image_raw", 2);
@@ -189,6 +206,17 @@ int main(int argc, char** argv) {
           od.twist.twist.linear.x = s.v;
           od.twist.twist.angular.z = s.w;
           io[i].odom.publish(od);
+          nav_msgs::Odometry gt;  // metrics only
+          gt.header.stamp = now;
+          gt.header.frame_id = "map";
+          gt.child_frame_id = r.name + "/base_link";
+          gt.pose.pose.position.x = s.x;
+          gt.pose.pose.position.y = s.y;
+          gt.pose.pose.position.z = s.z;
+          gt.pose.pose.orientation.z = std::sin(0.5 * s.yaw);
+          gt.pose.pose.orientation.w = std::cos(0.5 * s.yaw);
+          gt.twist = od.twist;
+          io[i].truth.publish(gt);
         }
       }
     }

@@ -40,22 +40,23 @@ std::string resolveMethod(const std::string& method) {
   throw ConfigError(method, "--method '" + method + "' is neither a file nor a preset (presets: " + list + ")");
 }
 
-experiment::Summary runExperiment(const ExperimentRequest& rq, std::ostream& progress) {
-  const std::string file = resolveMethod(rq.method);
-  PluginHost host;
+LoadedMethod loadMethod(const std::string& method, PluginHost& host) {
+  LoadedMethod m;
+  m.file = resolveMethod(method);
   ConfigOptions co;
   for (const auto& s : experiment::settingsSections()) co.extra_sections.insert(s);
   co.required_slots = {"frontier_detectors", "goal_allocators", "path_planners"};
-  const PipelineConfig cfg = loadConfig(file, host.catalog(), co);
+  const PipelineConfig cfg = loadConfig(m.file, host.catalog(), co);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
+    root = YAML::LoadFile(m.file);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file, e.what());
+    throw ConfigError(m.file, e.what());
   }
-  const experiment::Settings settings = experiment::parseSettings(root, file);
-  LoadedPlugins loaded = host.load(cfg);
-  ExecutorPlugins p;
+  m.settings = experiment::parseSettings(root, m.file);
+  m.loaded = host.load(cfg);
+  ExecutorPlugins& p = m.plugins;
+  const LoadedPlugins& loaded = m.loaded;
   p.detectors = loaded.detectorPtrs();
   p.filters = loaded.filterPtrs();
   for (const auto& f : loaded.server_filters) p.server_filters.push_back(f.get());
@@ -64,6 +65,16 @@ experiment::Summary runExperiment(const ExperimentRequest& rq, std::ostream& pro
   p.allocator = loaded.allocators.empty() ? nullptr : loaded.allocators.front().get();
   p.relocalization = loaded.relocalization.empty() ? nullptr : loaded.relocalization.front().get();
   p.planner = loaded.planners.empty() ? nullptr : loaded.planners.front().get();
+  return m;
+}
+
+experiment::Summary runExperiment(const ExperimentRequest& rq, std::ostream& progress) {
+  PluginHost host;
+  LoadedMethod m = loadMethod(rq.method, host);
+  const std::string& file = m.file;
+  const LoadedPlugins& loaded = m.loaded;
+  const ExecutorPlugins& p = m.plugins;
+  const experiment::Settings& settings = m.settings;
   experiment::Options o;
   o.world = rq.world;
   o.method = rq.method;

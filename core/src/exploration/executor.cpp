@@ -106,7 +106,7 @@ void Executor::integrateScan(std::size_t i, const Pose2D& pose, const RangeScan&
 void Executor::updatePlanningMaps() {
   for (std::size_t i = 0; i < team_.size(); ++i) {
     planning_[i] = GridMap();
-    if (team_[i].is_uav || params_.laser_layer_range <= 0 || baseMap(i).empty()) continue;
+    if (team_[i].is_uav || !ownsAgent(i) || params_.laser_layer_range <= 0 || baseMap(i).empty()) continue;
     fitLaserLayer(i);
     planning_[i] = baseMap(i);
     GridMap& m = planning_[i];
@@ -132,23 +132,46 @@ Pose2D Executor::commonPose(std::size_t agent, const Pose2D& slam_pose) const {
   return compose(team_.at(agent).start, slam_pose);
 }
 
+void Executor::setOwnAgent(std::size_t own) {
+  if (own >= team_.size() || team_[own].is_uav)
+    throw PluginError("executor: own agent " + std::to_string(own) + " is not a ground robot of the team");
+  own_ = static_cast<int>(own);
+}
+
+void Executor::setSharedMaps(GridMap ground, GridMap team, IouMap iou) {
+  shared_maps_ = true;
+  shared_ground_ = std::move(ground);
+  shared_team_ = std::move(team);
+  shared_iou_ = std::move(iou);
+}
+
+void Executor::abandonGoal(std::size_t agent, double t, const std::string& why) {
+  RobotRecord& r = records_.at(agent);
+  if (r.mode == RobotMode::Exploring || r.mode == RobotMode::Relocalizing) finishGoal(agent, t, GoalOutcome::Abandoned, why);
+}
+
 void Executor::updateMaps(const std::vector<AgentInput>& in) {
   std::vector<GridInFrame> ground, all;
   std::vector<const GridMap*> ground_maps;
   for (std::size_t i = 0; i < team_.size(); ++i) {
-    if (!in[i].grid || in[i].grid->empty()) {
+    if (!in[i].grid || in[i].grid->empty() || (shared_maps_ && !ownsAgent(i))) {
       local_[i] = GridMap();
       continue;
     }
     // The grid re-expressed in the common frame: same cells, origin composed with the start pose.
-    const GridMap& g = *in[i].grid;
-    local_[i] = GridMap(g.width(), g.height(), g.resolution(), compose(team_[i].start, g.origin()));
-    local_[i].data() = g.data();
+    local_[i] = inCommonFrame(*in[i].grid, team_[i].start);
     all.push_back({&local_[i], {}});
     if (!team_[i].is_uav) {
       ground.push_back({&local_[i], {}});
       ground_maps.push_back(&local_[i]);
     }
+  }
+  if (shared_maps_) {
+    // distributed: the merger's maps; until they arrive the agent's own map stands in
+    ground_map_ = !shared_ground_.empty() ? shared_ground_ : ground.empty() ? GridMap() : mergeGrids(ground);
+    team_map_ = !shared_team_.empty() ? shared_team_ : ground_map_;
+    iou_ = shared_iou_;
+    return;
   }
   ground_map_ = ground.empty() ? GridMap() : mergeGrids(ground);
   team_map_ = all.empty() ? GridMap() : mergeGrids(all);
@@ -168,8 +191,8 @@ ExplorationContext Executor::context(std::size_t agent, const std::vector<AgentI
     r.name = team_[i].name;
     r.pose = commonPose(i, in[i].pose);
     r.is_uav = team_[i].is_uav;
-    r.has_goal = records_[i].has_goal;
-    r.goal = records_[i].goal;
+    r.has_goal = in[i].remote ? in[i].remote_has_goal : records_[i].has_goal;
+    r.goal = in[i].remote ? in[i].remote_goal : records_[i].goal;
     r.slam_state = in[i].state;
     r.dopt = in[i].dopt;
     r.local_map = local_[i].empty() ? nullptr : &local_[i];
@@ -292,9 +315,9 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
   updatePlanningMaps();
   tm.maps = msSince(t0);
 
-  std::vector<std::size_t> ground;
+  std::vector<std::size_t> ground;  // the ground robots this executor decides for
   for (std::size_t i = 0; i < team_.size(); ++i)
-    if (!team_[i].is_uav) ground.push_back(i);
+    if (!team_[i].is_uav && ownsAgent(i)) ground.push_back(i);
 
   for (std::size_t i : ground) {
     RobotRecord& r = records_[i];
@@ -441,7 +464,7 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
 }
 
 VelocityCommand Executor::control(std::size_t i, double t, const AgentInput& input) {
-  if (team_.at(i).is_uav) return {};
+  if (team_.at(i).is_uav || !ownsAgent(i)) return {};
   RobotRecord& r = records_[i];
   const Pose2D pose = commonPose(i, input.pose);
   // the laser layer takes a scan when the SLAM pose has just been updated (the camera frame and

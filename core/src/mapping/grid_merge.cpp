@@ -7,6 +7,16 @@
 #include "acslam/errors.h"
 
 namespace acslam {
+
+GridMap inCommonFrame(const GridMap& g, const Pose2D& start) {
+  const double c = std::cos(start.yaw), s = std::sin(start.yaw);
+  const Pose2D& o = g.origin();
+  GridMap out(g.width(), g.height(), g.resolution(),
+              {start.x + c * o.x - s * o.y, start.y + s * o.x + c * o.y, std::remainder(start.yaw + o.yaw, 2 * M_PI)});
+  out.data() = g.data();
+  return out;
+}
+
 namespace {
 
 // 0 free, 1 occupied, -1 unknown / outside

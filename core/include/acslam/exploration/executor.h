@@ -68,6 +68,11 @@ struct AgentInput {
   const GridMap* grid = nullptr;         // the agent's projected grid, in its SLAM frame
   const PoseGraphView* graph = nullptr;  // may be null
   RangeScan scan;                        // for control(); may be empty
+  // Distributed mode (setOwnAgent): another agent is known from its status messages only.
+  // Then its goal comes from here, not from this executor's records.
+  bool remote = false;
+  bool remote_has_goal = false;
+  Point2D remote_goal;                   // common frame
 };
 
 struct ExecutorPlugins {
@@ -124,6 +129,19 @@ class Executor {
  public:
   Executor(std::vector<AgentSpec> team, ExecutorPlugins plugins, ExecutorParams params = {});
 
+  // Distributed mode (agent_node): this executor decides and controls only agent `own`; the
+  // others are inputs (poses, goals, states from their status messages). Its server stages are
+  // then proxies of the server's (RemoteMergeFilter, RemoteAllocator), which see the team.
+  void setOwnAgent(std::size_t own);
+  // Distributed mode: the ground robots' merged map, the team's map and the IoU map come from
+  // the map merger and the IoU mapper (common frame) instead of being merged here from the
+  // inputs. Empty maps: not received yet (the agent's own map stands in for the merged one).
+  void setSharedMaps(GridMap ground, GridMap team, IouMap iou);
+  bool ownsAgent(std::size_t agent) const { return own_ < 0 || static_cast<std::size_t>(own_) == agent; }
+  // Frees the agent's goal: ends it as abandoned (why: e.g. the server restarted), so that it
+  // asks for a new one at the next cycle.
+  void abandonGoal(std::size_t agent, double t, const std::string& why);
+
   // Runs a decision cycle if one is due at time t (first at t = 0); returns whether it ran.
   // `inputs` has one entry per agent (UAVs: grid and pose only).
   bool maybeDecide(double t, const std::vector<AgentInput>& inputs);
@@ -178,6 +196,10 @@ class Executor {
   std::vector<bool> has_scan_pose_;
   IouMap iou_;
   std::vector<Point2D> assigned_;  // every goal issued, all robots, in order
+  int own_ = -1;                // distributed mode: the one agent decided for (-1: all)
+  bool shared_maps_ = false;     // distributed mode: maps from setSharedMaps()
+  GridMap shared_ground_, shared_team_;
+  IouMap shared_iou_;
   double next_cycle_ = 0.0;
   double now_ = 0.0;
   long cycles_ = 0, detected_total_ = 0, filtered_total_ = 0, server_total_ = 0;

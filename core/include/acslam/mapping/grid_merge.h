@@ -14,6 +14,10 @@ struct GridInFrame {
   Pose2D pose;  // target <- grid frame
 };
 
+// The agent's grid re-expressed in the common frame: same cells, origin composed with `start`
+// (common <- the agent's SLAM frame). The Executor, the map merger and the IoU mapper use it.
+GridMap inCommonFrame(const GridMap& grid, const Pose2D& start);
+
 // Merges grids into one grid in the target frame, covering the union of their extents, at
 // `resolution` (0 = the finest input resolution). Each output cell samples every input at the
 // cell centre (nearest cell). Rule for conflicting cells: occupied (>= occupied_from) from any

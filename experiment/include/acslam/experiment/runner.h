@@ -15,9 +15,9 @@
 #include "acslam/exploration/executor.h"
 #include "acslam/experiment/settings.h"
 #include "acslam/sim/world.h"
+#include "acslam/slam/agent_slam.h"
 
 namespace acslam {
-class AgentSlam;
 namespace experiment {
 
 // What on_cycle may read of one agent's SLAM (e.g. to visualise its pose and pose graph).
@@ -83,6 +83,19 @@ struct Summary {
   // The benchmark line's JSON: rtf, coverage, decision cycle per stage, peak RSS, wall split.
   std::string benchJson() const;
 };
+
+// Shared by the lockstep runner and the distributed nodes, so that both run the same setup:
+// the experiment's camera settings (depth noise 0.0012, frames at the SLAM rate, the UAV's
+// camera range 8 m) applied to a world's robots; ...
+void configureCameras(std::vector<sim::RobotSpec>& robots, const Settings& settings);
+// ... an agent's SLAM parameters (ORB features, re-anchoring after 5 s of LOST, the UAV's
+// height band from 1 m up and its coarser map) ...
+AgentSlamParams slamParams(const sim::RobotSpec& robot, const Settings& settings);
+// ... and the team with each agent's SLAM frame in the common frame (the first ground robot's
+// start pose), from the known initial poses. Throws ConfigError without a ground robot.
+std::vector<AgentSpec> teamOf(const std::vector<sim::RobotSpec>& robots, const std::string& world_file);
+// The common frame's pose in the world frame (metrics only: where ground truth is compared).
+Pose2D commonFrameOf(const std::vector<sim::RobotSpec>& robots);
 
 // Runs the experiment; progress lines go to `progress`. Throws acslam::Error subclasses.
 Summary run(const Options& options, const Settings& settings, const ExecutorPlugins& plugins, std::ostream& progress);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "acslam/experiment/runner.h"
+#include "acslam/ros/plugin_host.h"
 
 namespace acslam {
 
@@ -25,6 +26,18 @@ struct ExperimentRequest {
 // The preset file for `method`: an existing path as is, else <package>/config/methods/<method>.yaml.
 // Throws ConfigError listing the presets when neither exists.
 std::string resolveMethod(const std::string& method);
+
+// A method preset, validated and loaded: its file, its executor/experiment settings and its
+// plugins (kept alive by `loaded`), wired into ExecutorPlugins.
+struct LoadedMethod {
+  std::string file;
+  experiment::Settings settings;
+  LoadedPlugins loaded;
+  ExecutorPlugins plugins;
+};
+// Validates the whole preset (plugins, parameters, sections) and loads its plugins; `host`
+// must outlive the result. Throws ConfigError naming the file, key and value for bad input.
+LoadedMethod loadMethod(const std::string& method, PluginHost& host);
 
 // Validates the whole preset (plugins, parameters, sections) before anything runs, loads the
 // plugins and runs. Throws acslam::Error subclasses (ConfigError for bad input).
