@@ -30,8 +30,8 @@ pkg_check_modules(TINYXML2 REQUIRED tinyxml2)
 pkg_check_modules(ODE REQUIRED ode)  # ODE has no CMake config; Debian builds it in double precision
 
 # messages and actions of the distributed nodes (msg/, action/)
-add_message_files(DIRECTORY msg FILES Frontier.msg FrontierArray.msg SlamStatus.msg AgentStatus.msg PoseGraphNode.msg
-                  PoseGraphEdge.msg PoseGraph.msg GoalCandidate.msg)
+add_message_files(DIRECTORY msg FILES FrontierPoint.msg FrontierArray.msg SlamStatus.msg AgentStatus.msg SlamGraphNode.msg
+                  SlamGraphEdge.msg SlamGraph.msg ScoredFrontier.msg GoalRecord.msg)
 add_action_files(DIRECTORY action FILES MergePoints.action ChooseGoals.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 
@@ -136,9 +136,10 @@ target_link_libraries(acslam_experiment acslam_sim acslam_core ${OpenCV_LIBS} ya
 
 # --- ROS glue --------------------------------------------------------------------------------
 add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp ros/src/sim_conversions.cpp
-  ros/src/slam_conversions.cpp ros/src/experiment_launcher.cpp ros/src/experiment_visualizer.cpp)
+  ros/src/slam_conversions.cpp ros/src/experiment_launcher.cpp ros/src/experiment_visualizer.cpp ros/src/distributed.cpp)
 target_compile_options(acslam_ros PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(acslam_ros acslam_experiment acslam_sim acslam_core ${catkin_LIBRARIES})
+add_dependencies(acslam_ros ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(acslam_experiment_cli tools/experiment_main.cpp)
 set_target_properties(acslam_experiment_cli PROPERTIES OUTPUT_NAME acslam_experiment)
@@ -163,10 +164,19 @@ add_executable(sim_ode ros/nodes/sim_ode_node.cpp)
 target_compile_options(sim_ode PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(sim_ode acslam_ros acslam_sim ${catkin_LIBRARIES})
 
+# the distributed nodes (launch/distributed.launch, launch/agent.launch)
+foreach(n agent_node server_node map_merger_node iou_mapper_node experiment_monitor)
+  add_executable(${n} ros/nodes/${n}.cpp)
+  target_compile_options(${n} PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(${n} acslam_ros ${catkin_LIBRARIES})
+  add_dependencies(${n} ${ACSLAM_PLUGIN_LIBS} ${PROJECT_NAME}_generate_messages_cpp)
+endforeach()
+
 install(TARGETS acslam_core acslam_ros acslam_sim acslam_experiment acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS acslam_cli acslam_sim_cli acslam_experiment_cli experiment frontier_node sim_ode RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS acslam_cli acslam_sim_cli acslam_experiment_cli experiment frontier_node sim_ode agent_node server_node
+        map_merger_node iou_mapper_node experiment_monitor RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY core/include/ plugins/include/ ros/include/ sim_ode/include/ experiment/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY plugin_descriptions launch config maps worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

@@ -7,3 +7,5 @@ float64 dopt                   # edge D-optimality scalar over its pose graph (h
 int32 keyframes
 int32 loop_closures
 int32 lost_events
+int32 frames                   # RGB-D frames tracked so far
+float64 frame_lag              # s of ROS time between a frame's stamp and its tracking, the largest since the last status

@@ -6,6 +6,9 @@
 // ~camera_rate (Hz; 0 = the world file's), ~depth_noise (m at 1 m; < 0 = the world file's),
 // ~uav_camera_range (m; 0 = the world file's): the distributed launch sets the lockstep
 // experiment's values (5 Hz, 0.0012, 8 m).
+// ~wait_for_agents (false): hold the clock at 0 until every agent's depth image has a subscriber
+// and every ground robot's cmd_vel a publisher (at most ~wait_timeout wall s, 60), so that a
+// distributed run starts when its nodes are up, as the lockstep run does.
 // Also <robot>/ground_truth (nav_msgs/Odometry in the world frame `map`, at ~odom_rate): for
 // metrics only (the experiment monitor); no algorithm node subscribes to it.
 // Publishes /clock every step (10 ms of sim time); tf: map -> <robot>/odom (spawn pose, static),
@@ -72,7 +75,10 @@ int main(int argc, char** argv) {
   pnh.param("uav_pattern", uav_pattern, true);
   pnh.param("uav_spacing", spacing, 2.0);
   pnh.param("uav_speed", uav_speed, 1.0);
-  double camera_rate = 0.0, depth_noise = -1.0, uav_range = 0.0;
+  double camera_rate = 0.0, depth_noise = -1.0, uav_range = 0.0, wait_timeout = 60.0;
+  bool wait_for_agents = false;
+  pnh.param("wait_for_agents", wait_for_agents, false);
+  pnh.param("wait_timeout", wait_timeout, 60.0);
   pnh.param("camera_rate", camera_rate, 0.0);
   pnh.param("depth_noise", depth_noise, -1.0);
   pnh.param("uav_camera_range", uav_range, 0.0);
@@ -86,7 +92,8 @@ int main(int argc, char** argv) {
                          Check{"tf_rate", tf_rate, tf_rate > 0, "> 0"}, Check{"odom_rate", odom_rate, odom_rate > 0, "> 0"},
                          Check{"uav_spacing", spacing, spacing > 0, "> 0"}, Check{"uav_speed", uav_speed, uav_speed > 0, "> 0"},
                          Check{"camera_rate", camera_rate, camera_rate >= 0 && camera_rate <= 100, "in [0, 100]"},
-                         Check{"uav_camera_range", uav_range, uav_range >= 0, ">= 0"}}) {
+                         Check{"uav_camera_range", uav_range, uav_range >= 0, ">= 0"},
+                         Check{"wait_timeout", wait_timeout, wait_timeout > 0, "> 0"}}) {
     if (!c.ok) {
       ROS_FATAL("sim_ode: parameter ~%s = %g must be %s", c.name, c.value, c.rule);
       return 2;
@@ -166,6 +173,25 @@ int main(int argc, char** argv) {
   const long odom_every = std::max(1L, std::lround(1.0 / (odom_rate * sim.stepSize())));
   ROS_INFO("sim_ode: world '%s' (%zu agents, free area %.1f m2), rtf %.1f", world->spec.name.c_str(), sim.agents(),
            world->free_area_m2, rtf);
+  if (wait_for_agents) {
+    rosgraph_msgs::Clock c0;
+    clock_pub.publish(c0);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_timeout);
+    auto ready = [&] {
+      for (std::size_t i = 0; i < sim.agents(); ++i) {
+        if (io[i].depth.getNumSubscribers() == 0) return false;
+        if (io[i].cmd && io[i].cmd.getNumPublishers() == 0) return false;
+      }
+      return true;
+    };
+    while (ros::ok() && !ready() && std::chrono::steady_clock::now() < until) {
+      ros::spinOnce();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!ready()) ROS_WARN("sim_ode: not every agent is up after %.0f s (~wait_timeout): starting anyway", wait_timeout);
+    else ROS_INFO("sim_ode: every agent is up: starting the clock");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // their other subscriptions connect
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   long k = 0;
   while (ros::ok()) {

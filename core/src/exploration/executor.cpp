@@ -145,9 +145,9 @@ void Executor::setSharedMaps(GridMap ground, GridMap team, IouMap iou) {
   shared_iou_ = std::move(iou);
 }
 
-void Executor::abandonGoal(std::size_t agent, double t, const std::string& why) {
+void Executor::endGoal(std::size_t agent, double t, GoalOutcome outcome, const std::string& why) {
   RobotRecord& r = records_.at(agent);
-  if (r.mode == RobotMode::Exploring || r.mode == RobotMode::Relocalizing) finishGoal(agent, t, GoalOutcome::Abandoned, why);
+  if (r.mode == RobotMode::Exploring || r.mode == RobotMode::Relocalizing) finishGoal(agent, t, outcome, why);
 }
 
 void Executor::updateMaps(const std::vector<AgentInput>& in) {

@@ -138,9 +138,10 @@ class Executor {
   // inputs. Empty maps: not received yet (the agent's own map stands in for the merged one).
   void setSharedMaps(GridMap ground, GridMap team, IouMap iou);
   bool ownsAgent(std::size_t agent) const { return own_ < 0 || static_cast<std::size_t>(own_) == agent; }
-  // Frees the agent's goal: ends it as abandoned (why: e.g. the server restarted), so that it
-  // asks for a new one at the next cycle.
-  void abandonGoal(std::size_t agent, double t, const std::string& why);
+  enum class GoalOutcome { Reached, Failed, Abandoned };
+  // Ends the agent's goal from outside (an external move_base reports it reached or aborted),
+  // with the bookkeeping of an internal end (saved goal, blacklist); no-op without a goal.
+  void endGoal(std::size_t agent, double t, GoalOutcome outcome, const std::string& why);
 
   // Runs a decision cycle if one is due at time t (first at t = 0); returns whether it ran.
   // `inputs` has one entry per agent (UAVs: grid and pose only).
@@ -173,7 +174,6 @@ class Executor {
   ExplorationContext context(std::size_t agent, const std::vector<AgentInput>& in) const;
   void consultRelocalization(std::size_t i, double t, const std::vector<AgentInput>& in);
   void startGoal(std::size_t i, double t, const Point2D& goal, Path path, RobotMode mode);
-  enum class GoalOutcome { Reached, Failed, Abandoned };
   void finishGoal(std::size_t i, double t, GoalOutcome outcome, const std::string& why);
   void startTurn(std::size_t i, const Pose2D& pose, bool no_goal = true);
   void fitLaserLayer(std::size_t i);

@@ -1,5 +1,5 @@
 # An agent's SLAM pose graph: keyframes and edges with their information.
 Header header                  # frame: the agent's SLAM frame (<robot>/map)
 string robot
-PoseGraphNode[] nodes
-PoseGraphEdge[] edges
+SlamGraphNode[] nodes
+SlamGraphEdge[] edges
