@@ -250,4 +250,13 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_sim_ode_ros PRIVATE ${ACSLAM_WARNINGS})
   target_link_libraries(test_sim_ode_ros ${catkin_LIBRARIES})
   add_dependencies(test_sim_ode_ros sim_ode)
+  # the distributed nodes: one test binary, one .test file per scenario
+  add_rostest_gtest(test_distributed_ros test/rostest/distributed_two_rooms.test test/rostest/test_distributed.cpp)
+  target_compile_options(test_distributed_ros PRIVATE ${ACSLAM_WARNINGS})
+  target_link_libraries(test_distributed_ros yaml-cpp ${catkin_LIBRARIES})
+  add_dependencies(test_distributed_ros sim_ode agent_node server_node map_merger_node iou_mapper_node experiment_monitor
+                   ${PROJECT_NAME}_generate_messages_cpp)
+  foreach(f distributed_kill_agent distributed_restart_server interop_move_base)
+    add_rostest(test/rostest/${f}.test DEPENDENCIES test_distributed_ros)
+  endforeach()
 endif()

@@ -16,6 +16,9 @@
   <arg name="respawn_server" default="false"/>
   <arg name="monitor" default="true"/>
   <arg name="wait_for_agents" default="true"/>
+  <arg name="monitor_required" default="true"/>  <!-- false in rostests: the test decides when to end -->
+  <arg name="monitor_hold" default="0"/>
+  <arg name="agents_required" default="true"/>   <!-- an agent that fails (e.g. a bad preset) ends the run -->         <!-- wall s the monitor keeps ~summary up after the end -->
   <param name="/use_sim_time" value="true"/>
 
   <node pkg="acslam" type="sim_ode" name="sim_ode" output="screen" required="true">
@@ -43,18 +46,23 @@
     <arg name="robot" value="robot_0"/>
     <arg name="world" value="$(arg world)"/>
     <arg name="method" value="$(arg method)"/>
+    <arg name="required" value="$(arg agents_required)"/>
   </include>
   <include file="$(find acslam)/launch/agent.launch" if="$(eval int(arg('robots')) >= 2)">
     <arg name="robot" value="robot_1"/>
     <arg name="world" value="$(arg world)"/>
     <arg name="method" value="$(arg method)"/>
+    <arg name="required" value="$(arg agents_required)"/>
   </include>
   <include file="$(find acslam)/launch/agent.launch" if="$(arg uav)">
     <arg name="robot" value="uav_0"/>
     <arg name="world" value="$(arg world)"/>
     <arg name="method" value="$(arg method)"/>
+    <arg name="required" value="$(arg agents_required)"/>
   </include>
-  <node pkg="acslam" type="experiment_monitor" name="experiment_monitor" output="screen" required="true" if="$(arg monitor)">
+  <node pkg="acslam" type="experiment_monitor" name="experiment_monitor" output="screen" required="$(arg monitor_required)"
+        if="$(arg monitor)">
+    <param name="hold_s" value="$(arg monitor_hold)"/>
     <param name="world" value="$(arg world)"/>
     <param name="method" value="$(arg method)"/>
     <param name="seed" value="$(arg seed)"/>

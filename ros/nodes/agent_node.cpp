@@ -51,6 +51,12 @@ namespace {
 
 using namespace acslam;
 
+// The next time of a schedule with period p after t (O(1): under wall-clock ROS time the first
+// call comes ~1.8e9 s after 0).
+void advance(double& next, double t, double p) {
+  if (next <= t) next += p * (std::floor((t - next) / p) + 1.0);
+}
+
 Pose2D compose(const Pose2D& a, const Pose2D& b) {
   const double c = std::cos(a.yaw), s = std::sin(a.yaw);
   return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, std::remainder(a.yaw + b.yaw, 2 * M_PI)};
@@ -186,11 +192,11 @@ class Agent {
       if (executor_ && t >= next_control) {
         control(t);
         publishGoalEvents(t);
-        while (next_control <= t) next_control += control_period;
+        advance(next_control, t, control_period);
       }
       if (t >= next_status) {
         publishStatus(t);
-        while (next_status <= t) next_status += status_period_;
+        advance(next_status, t, status_period_);
       }
     }
     if (executor_) cmd_pub_.publish(geometry_msgs::Twist());
@@ -203,7 +209,7 @@ class Agent {
   void decideUpTo(double t) {
     if (t < next_decision_) return;
     const double due = next_decision_;
-    while (next_decision_ <= t) next_decision_ += settings_.executor.decision_period;
+    advance(next_decision_, t, settings_.executor.decision_period);
     decide(due);
   }
 

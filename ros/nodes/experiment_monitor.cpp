@@ -275,6 +275,8 @@ int main(int argc, char** argv) {
            sm.coverage_pct, sm.coverage_ground_pct, duration, sm.rtf, out.c_str());
   double hold = 0.0;
   pnh.param("hold_s", hold, 0.0);
-  if (hold > 0) ros::WallDuration(hold).sleep();  // the latched ~summary stays up for a test to read
+  // the latched ~summary stays up for a test to read; a shutdown ends the wait
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(std::max(0.0, hold));
+  while (ros::ok() && ros::WallTime::now() < until) ros::WallDuration(0.05).sleep();
   return 0;
 }

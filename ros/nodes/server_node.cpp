@@ -9,12 +9,13 @@
 // "ours"), ~agent_timeout (s, 10). Subscribes /acslam/agent_status, <robot>/frontiers,
 // /acslam/merged_map, /acslam/iou_map. Serves /acslam/merge_points, /acslam/choose_goals.
 // Publishes /acslam/server_status (std_msgs/String, JSON, latched: alive agents, requests,
-// goals chosen, drops) every second.
+// goals chosen, drops, the wall time it started) every second.
 #include <ros/ros.h>
 #include <actionlib/server/simple_action_server.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <std_msgs/String.h>
 
+#include <iomanip>
 #include <mutex>
 #include <sstream>
 
@@ -69,6 +70,7 @@ class Server {
       server_->setMaps(merged_, iou_);
     }));
     timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { tick(); });
+    started_ = ros::WallTime::now().toSec();
     merge_as_.start();
     choose_as_.start();
     std::string loaded;
@@ -167,7 +169,7 @@ class Server {
     std::ostringstream o;
     {
       std::lock_guard<std::mutex> l(mu_);
-      o << "{\"t\": " << now() << ", \"alive\": [";
+      o << std::fixed << std::setprecision(3) << "{\"t\": " << now() << ", \"started\": " << started_ << ", \"alive\": [";
       bool first = true;
       for (std::size_t k = 0; k < team_.agents.size(); ++k)
         if (server_->alive(k)) o << (first ? "" : ", ") << "\"" << jsonEscape(team_.agents[k].name) << "\"", first = false;
@@ -188,6 +190,7 @@ class Server {
   GridMap merged_, iou_;
   std::map<std::size_t, bool> rejoined_;
   long drops_ = 0;
+  double started_ = 0;  // wall time this instance started (a restart is a new value)
   actionlib::SimpleActionServer<MergePointsAction> merge_as_;
   actionlib::SimpleActionServer<ChooseGoalsAction> choose_as_;
   ros::Publisher status_pub_;

@@ -133,10 +133,12 @@ template <class Client, class Goal>
 bool ActionServerLink::call(Client& c, const Goal& g) {
   // wall-clock bounds: under sim time at a high factor a sim-time timeout would be too short
   if (!c.isServerConnected()) {  // (waitForServer(0) would wait forever)
-    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(std::min(timeout_, 0.2));
+    // the first connection takes a few hundred ms; later, a server that is down costs 0.2 s
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(connected_once_ ? std::min(timeout_, 0.2) : timeout_);
     while (!c.isServerConnected() && ros::WallTime::now() < until && ros::ok()) ros::WallDuration(0.002).sleep();
     if (!c.isServerConnected()) return false;
   }
+  connected_once_ = true;
   c.sendGoal(g);
   const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(timeout_);
   while (ros::ok() && ros::WallTime::now() < until) {

@@ -305,6 +305,9 @@ bool Executor::maybeDecide(double t, const std::vector<AgentInput>& in) {
   if (in.size() != team_.size()) throw PluginError("executor: inputs for " + std::to_string(in.size()) +
                                                    " agents, the team has " + std::to_string(team_.size()));
   if (t + 1e-9 < next_cycle_) return false;
+  // (a first call at a large time, e.g. wall-clock ROS time, jumps instead of looping)
+  if (t - next_cycle_ > 1000 * params_.decision_period)
+    next_cycle_ += params_.decision_period * std::floor((t - next_cycle_) / params_.decision_period);
   while (next_cycle_ <= t + 1e-9) next_cycle_ += params_.decision_period;
   now_ = t;
   ++cycles_;

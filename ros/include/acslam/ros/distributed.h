@@ -76,6 +76,7 @@ class ActionServerLink : public ServerLink {
   bool call(Client& c, const Goal& g);
   std::string robot_;
   double timeout_;
+  bool connected_once_ = false;
   void connect();
   std::unique_ptr<actionlib::SimpleActionClient<acslam::MergePointsAction>> merge_;
   std::unique_ptr<actionlib::SimpleActionClient<acslam::ChooseGoalsAction>> choose_;
