@@ -146,13 +146,13 @@ class Agent {
     subs_.push_back(nh.subscribe<sensor_msgs::LaserScan>(ns + "scan", 2, &Agent::onScan, this));
     subs_.push_back(nh.subscribe<AgentStatus>(dist::kStatusTopic, 20, &Agent::onStatus, this));
     subs_.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(dist::kMergedMapTopic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-      merged_ = fromOccupancyGrid(*m), maps_dirty_ = true;
+      if (dist::readGrid(*m, &merged_, "agent " + robot_ + ": " + dist::kMergedMapTopic)) maps_dirty_ = true;
     }));
     subs_.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(dist::kTeamMapTopic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-      team_map_ = fromOccupancyGrid(*m), maps_dirty_ = true;
+      if (dist::readGrid(*m, &team_map_, "agent " + robot_ + ": " + dist::kTeamMapTopic)) maps_dirty_ = true;
     }));
     subs_.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(dist::kIouMapTopic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-      iou_.map = fromOccupancyGrid(*m), maps_dirty_ = true;
+      if (dist::readGrid(*m, &iou_.map, "agent " + robot_ + ": " + dist::kIouMapTopic)) maps_dirty_ = true;
     }));
     if (map_topic_.empty()) {
       subs_.push_back(nh.subscribe<sensor_msgs::Image>(ns + "camera/rgb/image_raw", 2, [this](const sensor_msgs::Image::ConstPtr& m) {
@@ -165,7 +165,7 @@ class Agent {
       }));
     } else {
       subs_.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(map_topic_, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-        external_map_ = fromOccupancyGrid(*m);
+        if (!dist::readGrid(*m, &external_map_, "agent " + robot_ + ": " + map_topic_)) return;
         if (map_frame_.empty()) map_frame_ = m->header.frame_id;
       }));
     }
@@ -238,6 +238,10 @@ class Agent {
     for (; k < team_.agents.size() && team_.agents[k].name != m->robot; ++k) {}
     if (k == team_.agents.size()) {
       ROS_WARN_THROTTLE(10.0, "agent %s: status of '%s', who is not in the world's team: ignored", robot_.c_str(), m->robot.c_str());
+      return;
+    }
+    if (!dist::finiteStatus(m->slam_pose, m->goal, m->slam.dopt)) {
+      ROS_WARN_THROTTLE(10.0, "agent %s: status of %s with non-finite numbers: ignored", robot_.c_str(), m->robot.c_str());
       return;
     }
     Remote& r = remotes_[k];

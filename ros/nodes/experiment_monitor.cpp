@@ -110,10 +110,10 @@ int main(int argc, char** argv) {
   double iou_area = 0;
   std::vector<ros::Subscriber> subs;
   subs.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(dist::kTeamMapTopic, 1, [&](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-    team_map = fromOccupancyGrid(*m);
+    dist::readGrid(*m, &team_map, "experiment_monitor: team map");
   }));
   subs.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(dist::kMergedMapTopic, 1, [&](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-    merged_map = fromOccupancyGrid(*m);
+    dist::readGrid(*m, &merged_map, "experiment_monitor: merged map");
   }));
   subs.push_back(nh.subscribe<std_msgs::Float64>("/acslam/iou_area", 1, [&](const std_msgs::Float64::ConstPtr& m) { iou_area = m->data; }));
   for (std::size_t i = 0; i < n; ++i)
@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
   subs.push_back(nh.subscribe<AgentStatus>(dist::kStatusTopic, 50, [&](const AgentStatus::ConstPtr& m) {
     std::size_t i = 0;
     for (; i < n && team.agents[i].name != m->robot; ++i) {}
-    if (i == n) return;
+    if (i == n || !dist::finiteStatus(m->pose, m->goal, m->slam.dopt)) return;
     AgentTrack& a = tracks[i];
     const double t = m->header.stamp.toSec();
     if (a.has_truth && m->slam.state == SlamStatus::OK) {  // ATE: estimate vs truth, common frame

@@ -60,13 +60,17 @@ class Server {
     for (const auto& a : team_.agents)
       subs_.push_back(nh.subscribe<FrontierArray>(a.name + "/frontiers", 5, &Server::onFrontiers, this));
     subs_.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(dist::kMergedMapTopic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
+      GridMap g;
+      if (!dist::readGrid(*m, &g, std::string("server: ") + dist::kMergedMapTopic)) return;
       std::lock_guard<std::mutex> l(mu_);
-      merged_ = fromOccupancyGrid(*m);
+      merged_ = std::move(g);
       server_->setMaps(merged_, iou_);
     }));
     subs_.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(dist::kIouMapTopic, 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
+      GridMap g;
+      if (!dist::readGrid(*m, &g, std::string("server: ") + dist::kIouMapTopic)) return;
       std::lock_guard<std::mutex> l(mu_);
-      iou_ = fromOccupancyGrid(*m);
+      iou_ = std::move(g);
       server_->setMaps(merged_, iou_);
     }));
     timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { tick(); });
@@ -91,6 +95,10 @@ class Server {
     std::lock_guard<std::mutex> l(mu_);
     const std::size_t k = indexOf(m->robot);
     if (k == std::string::npos) return;
+    if (!dist::finiteStatus(m->pose, m->goal, m->slam.dopt)) {
+      ROS_WARN_THROTTLE(10.0, "server: status of %s with non-finite numbers: ignored", m->robot.c_str());
+      return;
+    }
     AgentReport r;
     r.pose = {m->pose.x, m->pose.y, m->pose.theta};
     r.state = fromMsgState(m->slam.state);

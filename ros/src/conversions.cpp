@@ -16,6 +16,8 @@ GridMap fromOccupancyGrid(const nav_msgs::OccupancyGrid& msg) {
                    std::to_string(n));
   const auto& q = info.origin.orientation;
   const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  if (!std::isfinite(info.origin.position.x) || !std::isfinite(info.origin.position.y) || !std::isfinite(yaw))
+    throw MapError("OccupancyGrid: the origin is not finite");
   GridMap map(static_cast<int>(info.width), static_cast<int>(info.height), info.resolution,
               {info.origin.position.x, info.origin.position.y, yaw});
   for (std::size_t i = 0; i < n; ++i) map.data()[i] = msg.data[i];

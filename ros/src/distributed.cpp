@@ -7,6 +7,7 @@
 
 #include "acslam/errors.h"
 #include "acslam/experiment/runner.h"
+#include "acslam/ros/conversions.h"
 
 namespace acslam {
 namespace dist {
@@ -118,6 +119,21 @@ Pose2D pose2DOf(const geometry_msgs::Pose& p) {
   const auto& q = p.orientation;
   const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
   return {p.position.x, p.position.y, yaw};
+}
+
+bool readGrid(const nav_msgs::OccupancyGrid& m, GridMap* out, const std::string& what) {
+  try {
+    *out = fromOccupancyGrid(m);
+    return true;
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(5.0, "%s dropped: %s", what.c_str(), e.what());
+    return false;
+  }
+}
+
+bool finiteStatus(const geometry_msgs::Pose2D& p, const geometry_msgs::Point& g, double dopt) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta) && std::isfinite(g.x) && std::isfinite(g.y) &&
+         std::isfinite(dopt);
 }
 
 ActionServerLink::ActionServerLink(std::string robot, double timeout)

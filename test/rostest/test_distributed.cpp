@@ -8,6 +8,8 @@
 //  - Interop.AnExternalMapTfAndMoveBaseDriveAnAgentThroughAGoal: no simulator, no SLAM: a
 //    static OccupancyGrid, a tf pose and a fake move_base action server; the agent sends a goal
 //    to move_base in the map's frame, the fake drives there and the agent counts it reached.
+//  - Interop.CorruptMessagesAreDroppedNotFatal: corrupt maps, statuses and frontiers, and a
+//    request for an agent outside the team: every node keeps running.
 #include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
@@ -26,6 +28,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include "acslam/AgentStatus.h"
+#include "acslam/FrontierArray.h"
+#include "acslam/MergePointsAction.h"
+#include <actionlib/client/simple_action_client.h>
+#include <algorithm>
+#include <limits>
 
 namespace {
 
@@ -234,6 +241,64 @@ TEST(Interop, AnExternalMapTfAndMoveBaseDriveAnAgentThroughAGoal) {
   }
   ASSERT_TRUE(reached) << "the agent counted no goal reached; last event: " << what;
   EXPECT_GT(px, 1.0) << "the goal was not towards the unknown east";
+}
+
+// After the first case (same launch): corrupt and unexpected messages are dropped with a log
+// line, and every node keeps running and answering.
+TEST(Interop, CorruptMessagesAreDroppedNotFatal) {
+  ros::NodeHandle nh;
+  Session run;
+  ASSERT_TRUE(waitFor([&] { return run.status.count("robot_0") && !run.server_status.empty(); }, 30));
+  nav_msgs::OccupancyGrid bad;  // 10 x 10 cells, 3 values
+  bad.header.frame_id = "robot_0/map";
+  bad.info.resolution = 0.05;
+  bad.info.width = bad.info.height = 10;
+  bad.info.origin.orientation.w = 1.0;
+  bad.data.assign(3, 0);
+  nav_msgs::OccupancyGrid nan_origin = bad;
+  nan_origin.data.assign(100, 0);
+  nan_origin.info.origin.position.x = std::nan("");
+  acslam::AgentStatus st;
+  st.robot = "robot_1";
+  st.pose.x = std::nan("");
+  acslam::AgentStatus stranger;
+  stranger.robot = "robot_9";
+  acslam::FrontierArray fa;
+  fa.robot = "robot_1";
+  fa.frontiers.resize(3);
+  fa.frontiers[0].point.x = std::nan("");
+  fa.frontiers[1].point.y = std::numeric_limits<double>::infinity();
+  std::vector<ros::Publisher> pubs;
+  for (const char* topic : {"/acslam/merged_map", "/acslam/team_map", "/acslam/iou_map", "/robot_0/map", "/ext/map"})
+    pubs.push_back(nh.advertise<nav_msgs::OccupancyGrid>(topic, 1));
+  ros::Publisher status_pub = nh.advertise<acslam::AgentStatus>("/acslam/agent_status", 5);
+  ros::Publisher frontier_pub = nh.advertise<acslam::FrontierArray>("/robot_1/frontiers", 5);
+  ASSERT_TRUE(waitFor([&] { return status_pub.getNumSubscribers() >= 2 && pubs[0].getNumSubscribers() >= 2; }, 10));
+  for (int k = 0; k < 5; ++k) {
+    for (auto& p : pubs) p.publish(k % 2 ? bad : nan_origin);
+    status_pub.publish(st);
+    status_pub.publish(stranger);
+    frontier_pub.publish(fa);
+    ros::spinOnce();
+    ros::WallDuration(0.1).sleep();
+  }
+  // a merge-points request for an agent outside the team is refused, not fatal
+  actionlib::SimpleActionClient<acslam::MergePointsAction> merge("/acslam/merge_points", true);
+  ASSERT_TRUE(merge.waitForServer(ros::Duration(10.0)));
+  acslam::MergePointsGoal g;
+  g.robot = "robot_9";
+  merge.sendGoal(g);
+  ASSERT_TRUE(merge.waitForResult(ros::Duration(10.0)));
+  EXPECT_EQ(merge.getState(), actionlib::SimpleClientGoalState::ABORTED);
+  // everyone still runs: the agent still reports, the server still publishes
+  const ros::Time before = run.status["robot_0"].header.stamp;
+  const std::string server_before = run.server_status;
+  EXPECT_TRUE(waitFor([&] { return run.status["robot_0"].header.stamp > before && run.server_status != server_before; }, 20))
+      << "the agent or the server stopped after the corrupt messages";
+  std::vector<std::string> nodes;
+  ASSERT_TRUE(ros::master::getNodes(nodes));
+  for (const char* n : {"/robot_0_agent", "/server", "/map_merger"})
+    EXPECT_NE(std::find(nodes.begin(), nodes.end(), n), nodes.end()) << n << " died";
 }
 
 int main(int argc, char** argv) {

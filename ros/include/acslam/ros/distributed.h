@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <actionlib/client/simple_action_client.h>
+#include <geometry_msgs/Pose2D.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/LaserScan.h>
@@ -60,6 +61,11 @@ GoalCandidate fromMsg(const ScoredFrontier& c);
 cv::Mat toMat(const sensor_msgs::Image& m);
 RangeScan fromMsg(const sensor_msgs::LaserScan& m);
 Pose2D pose2DOf(const geometry_msgs::Pose& p);
+// A map message into `out`; a corrupt one (cells and size disagree, resolution <= 0, a
+// non-finite origin) is logged with `what` and leaves `out` unchanged: returns false.
+bool readGrid(const nav_msgs::OccupancyGrid& m, GridMap* out, const std::string& what);
+// Whether every number of a status is finite (a corrupt one is ignored).
+bool finiteStatus(const geometry_msgs::Pose2D& pose, const geometry_msgs::Point& goal, double dopt);
 
 // The agent's way to the server: the two actions, each call bounded by `timeout` (wall
 // seconds). A server that is down or slow gives nullopt. The action clients are created at the
