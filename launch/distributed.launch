@@ -3,7 +3,8 @@
        robot, server_node (merge points, choose goals), map_merger_node, iou_mapper_node, and the
        experiment_monitor that writes summary.json at the end of `duration` and ends the launch.
        scripts/acslam run -\-distributed starts this. Agents are robot_0, robot_1 (robots:=1 or 2)
-       and uav_0 (uav:=true), the names of the bundled worlds. -->
+       and uav_0 (uav:=true), the names of the bundled worlds. On real robots: sim:=false robots:=0
+       uav:=false here, and launch/agent.launch on each robot computer. -->
   <arg name="world" default="$(find acslam)/worlds/house.yaml"/>
   <arg name="method" default="ours"/>
   <arg name="seed" default="1"/>
@@ -17,11 +18,13 @@
   <arg name="monitor" default="true"/>
   <arg name="wait_for_agents" default="true"/>
   <arg name="monitor_required" default="true"/>  <!-- false in rostests: the test decides when to end -->
-  <arg name="monitor_hold" default="0"/>
-  <arg name="agents_required" default="true"/>   <!-- an agent that fails (e.g. a bad preset) ends the run -->         <!-- wall s the monitor keeps ~summary up after the end -->
-  <param name="/use_sim_time" value="true"/>
+  <arg name="monitor_hold" default="0" doc="wall s the monitor keeps ~summary up after the end"/>
+  <arg name="agents_required" default="true"/>   <!-- an agent that fails (e.g. a bad preset) ends the run -->
+  <!-- sim:=false on real robots: no sim_ode, no monitor (it needs the ground truth), wall-clock time -->
+  <arg name="sim" default="true"/>
+  <param name="/use_sim_time" value="$(arg sim)"/>
 
-  <node pkg="acslam" type="sim_ode" name="sim_ode" output="screen" required="true">
+  <node pkg="acslam" type="sim_ode" name="sim_ode" output="screen" required="true" if="$(arg sim)">
     <param name="world" value="$(arg world)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="rtf" value="$(arg rtf)"/>
@@ -61,7 +64,7 @@
     <arg name="required" value="$(arg agents_required)"/>
   </include>
   <node pkg="acslam" type="experiment_monitor" name="experiment_monitor" output="screen" required="$(arg monitor_required)"
-        if="$(arg monitor)">
+        if="$(eval arg('monitor') and arg('sim'))">
     <param name="hold_s" value="$(arg monitor_hold)"/>
     <param name="world" value="$(arg world)"/>
     <param name="method" value="$(arg method)"/>

@@ -21,6 +21,7 @@
 // <robot>/plan (nav_msgs/Path), <robot>/goal_events (acslam/GoalRecord: each goal when issued and
 // when it ends), <robot>/cmd_vel, /acslam/agent_status (acslam/AgentStatus).
 // Exit code 2 for a bad parameter or preset (the message names it), 1 for another error.
+#include <cstdio>
 #include <geometry_msgs/Twist.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/Odometry.h>
@@ -549,6 +550,7 @@ class Agent {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "agent");
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // log lines reach a piped terminal as they happen
   ros::NodeHandle nh, pnh("~");
   cv::setNumThreads(0);
   std::unique_ptr<Agent> agent;

@@ -6,10 +6,12 @@
 // time, 900), ~out (folder), ~sample_period (s, 5), ~progress_steps (10). Subscribes
 // /acslam/team_map, /acslam/merged_map, /acslam/iou_area, /acslam/agent_status and every
 // agent's ground_truth. Writes timeseries.csv during the run, then merged_map.{yaml,pgm},
-// goals.csv and, last, summary.json (schema of the lockstep run; the fields only the lockstep
+// goals.csv, distributed.json (per agent: frames tracked, the largest frame lag, failed server
+// calls) and, last, summary.json (schema of the lockstep run; the fields only the lockstep
 // run measures, the decision-cycle and wall-time breakdowns, are 0); publishes ~summary
 // (std_msgs/String, latched) and exits 0, which ends the launch (required="true").
 // Goals come from every agent's <robot>/goal_events (each goal when issued and when it ends).
+#include <cstdio>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/callback_queue.h>
@@ -63,6 +65,7 @@ struct AgentTrack {
   long samples = 0;
   std::vector<GoalEvent> goals;
   int lost_events = 0;
+  double max_frame_lag = 0;  // s of ROS time, the largest any status reported
 };
 
 std::string csvQuote(const std::string& s) {
@@ -75,6 +78,7 @@ std::string csvQuote(const std::string& s) {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "experiment_monitor");
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // log lines reach a piped terminal as they happen
   ros::NodeHandle nh, pnh("~");
   std::string world_path, method, out;
   int seed = 1, progress_steps = 10;
@@ -147,6 +151,7 @@ int main(int argc, char** argv) {
       a.se += std::pow(m->pose.x - truth.x, 2) + std::pow(m->pose.y - truth.y, 2);
       ++a.samples;
     }
+    a.max_frame_lag = std::max(a.max_frame_lag, m->slam.frame_lag);
     a.last = m;
   }));
 
@@ -261,6 +266,17 @@ int main(int argc, char** argv) {
               << (g.t_end < 0 ? std::string() : std::to_string(g.t_end)) << "," << (g.outcome.empty() ? "active" : g.outcome)
               << "," << csvQuote(g.reason) << "\n";
     writeFileAtomic(out + "/goals.csv", goals.str());
+    // what only a distributed run has: did every agent keep up with its frames and its server?
+    std::ostringstream dj;
+    dj << std::fixed << std::setprecision(4) << "{\"agents\": {";
+    for (std::size_t i = 0; i < n; ++i) {
+      const AgentStatus::ConstPtr& st = tracks[i].last;
+      dj << (i ? ", " : "") << "\"" << jsonEscape(team.agents[i].name) << "\": {\"frames\": " << (st ? st->slam.frames : 0)
+         << ", \"max_frame_lag_s\": " << tracks[i].max_frame_lag << ", \"server_failures\": " << (st ? st->server_failures : 0)
+         << "}";
+    }
+    dj << "}}\n";
+    writeFileAtomic(out + "/distributed.json", dj.str());
     csv.close();
     if (!csv || std::rename(csv_part.c_str(), csv_path.c_str()) != 0) throw Error("cannot write " + csv_path);
     writeFileAtomic(out + "/summary.json", sm.toJson());

@@ -4,6 +4,7 @@
 // latched) and /acslam/iou_area (std_msgs/Float64: known cells of the IoU map, m2).
 //
 // Parameters (private): ~world (world YAML: the team, required), ~period (s, 1.0).
+#include <cstdio>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <std_msgs/Float64.h>
@@ -16,6 +17,7 @@
 int main(int argc, char** argv) {
   using namespace acslam;
   ros::init(argc, argv, "iou_mapper");
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // log lines reach a piped terminal as they happen
   ros::NodeHandle nh, pnh("~");
   std::string world;
   double period = 1.0;

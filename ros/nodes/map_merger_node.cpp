@@ -8,6 +8,7 @@
 // Parameters (private): ~world (world YAML: the team, required), ~period (s of sim time between
 // merges, 1.0). Maps older than ~max_age s (0 = keep forever, the default: a silent agent's
 // map is still the team's knowledge) are left out.
+#include <cstdio>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <tf2_ros/static_transform_broadcaster.h>
@@ -20,6 +21,7 @@
 int main(int argc, char** argv) {
   using namespace acslam;
   ros::init(argc, argv, "map_merger");
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // log lines reach a piped terminal as they happen
   ros::NodeHandle nh, pnh("~");
   std::string world;
   double period = 1.0, max_age = 0.0;

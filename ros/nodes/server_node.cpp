@@ -10,6 +10,7 @@
 // /acslam/merged_map, /acslam/iou_map. Serves /acslam/merge_points, /acslam/choose_goals.
 // Publishes /acslam/server_status (std_msgs/String, JSON, latched: alive agents, requests,
 // goals chosen, drops, the wall time it started) every second.
+#include <cstdio>
 #include <ros/ros.h>
 #include <actionlib/server/simple_action_server.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -210,6 +211,7 @@ class Server {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "server");
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // log lines reach a piped terminal as they happen
   ros::NodeHandle nh, pnh("~");
   std::unique_ptr<Server> server;
   try {

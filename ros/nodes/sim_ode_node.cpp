@@ -16,6 +16,7 @@
 // -> <robot>/camera_optical_frame (static); <robot>/odom (nav_msgs/Odometry);
 // <robot>/camera/depth/image_raw (32FC1), <robot>/camera/rgb/image_raw (mono8) and their
 // camera_info; <robot>/scan (LaserScan). Subscribes <robot>/cmd_vel (geometry_msgs/Twist).
+#include <cstdio>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -59,6 +60,7 @@ struct AgentIo {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "sim_ode");
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // log lines reach a piped terminal as they happen
   ros::NodeHandle nh, pnh("~");
   std::string world_path;
   if (!pnh.getParam("world", world_path) || world_path.empty()) {
