@@ -12,8 +12,9 @@ option(ACSLAM_WERROR "Treat warnings in project code as errors" OFF)
 option(ACSLAM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(ACSLAM_SANITIZE)
   # GCC 12 reports false maybe-uninitialized warnings in std::function/std::regex under ASan
+  # -g1: line tables are all a sanitizer report needs, and they build much faster than -g
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-                      -Wno-maybe-uninitialized)
+                      -Wno-maybe-uninitialized -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -37,7 +38,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 
 catkin_package(
   INCLUDE_DIRS core/include plugins/include ros/include sim_ode/include experiment/include
-  LIBRARIES acslam_core acslam_plugin_algorithms acslam_ros acslam_sim acslam_experiment
+  LIBRARIES acslam_core acslam_plugin_algorithms acslam_ros acslam_ros_nodes acslam_sim acslam_experiment
   CATKIN_DEPENDS roscpp pluginlib tf2 tf2_ros std_msgs geometry_msgs nav_msgs visualization_msgs sensor_msgs
                  rosgraph_msgs tf2_msgs message_runtime actionlib actionlib_msgs move_base_msgs)
 
@@ -136,10 +137,15 @@ target_link_libraries(acslam_experiment acslam_sim acslam_core ${OpenCV_LIBS} ya
 
 # --- ROS glue --------------------------------------------------------------------------------
 add_library(acslam_ros ros/src/plugin_host.cpp ros/src/conversions.cpp ros/src/sim_conversions.cpp
-  ros/src/slam_conversions.cpp ros/src/experiment_launcher.cpp ros/src/experiment_visualizer.cpp ros/src/distributed.cpp)
+  ros/src/slam_conversions.cpp ros/src/experiment_launcher.cpp)
 target_compile_options(acslam_ros PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(acslam_ros acslam_experiment acslam_sim acslam_core ${catkin_LIBRARIES})
 add_dependencies(acslam_ros ${PROJECT_NAME}_generate_messages_cpp)
+# what only the nodes use (publishers of a visualised run, the distributed nodes' glue): apart,
+# so that the unit tests and the CLI binaries do not build it
+add_library(acslam_ros_nodes ros/src/experiment_visualizer.cpp ros/src/distributed.cpp)
+target_compile_options(acslam_ros_nodes PRIVATE ${ACSLAM_WARNINGS})
+target_link_libraries(acslam_ros_nodes acslam_ros ${catkin_LIBRARIES})
 
 add_executable(acslam_experiment_cli tools/experiment_main.cpp)
 set_target_properties(acslam_experiment_cli PROPERTIES OUTPUT_NAME acslam_experiment)
@@ -157,7 +163,7 @@ target_link_libraries(frontier_node acslam_ros acslam_core ${catkin_LIBRARIES})
 
 add_executable(experiment ros/nodes/experiment_node.cpp)
 target_compile_options(experiment PRIVATE ${ACSLAM_WARNINGS})
-target_link_libraries(experiment acslam_ros ${catkin_LIBRARIES})
+target_link_libraries(experiment acslam_ros_nodes acslam_ros ${catkin_LIBRARIES})
 add_dependencies(experiment ${ACSLAM_PLUGIN_LIBS})
 
 add_executable(sim_ode ros/nodes/sim_ode_node.cpp)
@@ -168,11 +174,11 @@ target_link_libraries(sim_ode acslam_ros acslam_sim ${catkin_LIBRARIES})
 foreach(n agent_node server_node map_merger_node iou_mapper_node experiment_monitor)
   add_executable(${n} ros/nodes/${n}.cpp)
   target_compile_options(${n} PRIVATE ${ACSLAM_WARNINGS})
-  target_link_libraries(${n} acslam_ros ${catkin_LIBRARIES})
+  target_link_libraries(${n} acslam_ros_nodes acslam_ros ${catkin_LIBRARIES})
   add_dependencies(${n} ${ACSLAM_PLUGIN_LIBS} ${PROJECT_NAME}_generate_messages_cpp)
 endforeach()
 
-install(TARGETS acslam_core acslam_ros acslam_sim acslam_experiment acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
+install(TARGETS acslam_core acslam_ros acslam_ros_nodes acslam_sim acslam_experiment acslam_plugin_algorithms ${ACSLAM_PLUGIN_LIBS}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS acslam_cli acslam_sim_cli acslam_experiment_cli experiment frontier_node sim_ode agent_node server_node
@@ -183,6 +189,10 @@ install(DIRECTORY plugin_descriptions launch config maps worlds DESTINATION ${CA
 # --- tests -----------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # acslam_unit_tests: every gtest binary but test_experiment_bag (it drives the experiment node)
+  # and what each needs, as one target that builds in parallel; scripts/acslam test --sanitize
+  # --quick builds this, not the ROS nodes
+  add_custom_target(acslam_unit_tests)
   get_filename_component(ACSLAM_REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
   set(ACSLAM_TEST_DEFS
       ACSLAM_SOURCE_DIR="${ACSLAM_REAL_SOURCE_DIR}"
@@ -191,6 +201,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty test_pose_graph
             test_exploration_plugins test_executor test_baseline_plugins test_distributed_core)
     catkin_add_gtest(${t} test/${t}.cpp)
+    add_dependencies(acslam_unit_tests ${t})
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
     target_link_libraries(${t} acslam_plugin_algorithms acslam_core gtest_main)
@@ -198,12 +209,14 @@ if(CATKIN_ENABLE_TESTING)
   # Simulator tests: plain gtest.
   foreach(t test_sim_world test_sim_physics test_sim_sensors test_slam_tracking test_oracle)
     catkin_add_gtest(${t} test/${t}.cpp)
+    add_dependencies(acslam_unit_tests ${t})
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})
     target_compile_options(${t} PRIVATE ${ACSLAM_WARNINGS})
     target_link_libraries(${t} acslam_sim acslam_core ${OpenCV_LIBS} gtest_main)
   endforeach()
   # The fuzz targets' regression inputs (test/fixtures/fuzz), through fuzz/fuzz_targets.h.
   catkin_add_gtest(test_fuzz_regressions test/test_fuzz_regressions.cpp)
+  add_dependencies(acslam_unit_tests test_fuzz_regressions)
   target_compile_definitions(test_fuzz_regressions PRIVATE ${ACSLAM_TEST_DEFS})
   target_include_directories(test_fuzz_regressions PRIVATE fuzz)
   target_compile_options(test_fuzz_regressions PRIVATE ${ACSLAM_WARNINGS})
@@ -211,6 +224,7 @@ if(CATKIN_ENABLE_TESTING)
   # Through pluginlib (needs the package environment, no master) and through the CLI binary.
   foreach(t test_plugin_conformance test_cli test_campaign test_ros_conversions)
     catkin_add_gtest(${t} test/${t}.cpp)
+    add_dependencies(acslam_unit_tests ${t})
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS}
                                ACSLAM_CLI="$<TARGET_FILE:acslam_cli>" ACSLAM_SIM_CLI="$<TARGET_FILE:acslam_sim_cli>"
                                ACSLAM_EXPERIMENT_CLI="$<TARGET_FILE:acslam_experiment_cli>")
