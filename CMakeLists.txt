@@ -12,9 +12,10 @@ option(ACSLAM_WERROR "Treat warnings in project code as errors" OFF)
 option(ACSLAM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(ACSLAM_SANITIZE)
   # GCC 12 reports false maybe-uninitialized warnings in std::function/std::regex under ASan
-  # -g1: line tables are all a sanitizer report needs, and they build much faster than -g
+  # -g1: line tables are all a sanitizer report needs, and they build much faster than -g;
+  # -O1, as the ASan documentation advises: faster to build, the reports keep their frames
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-                      -Wno-maybe-uninitialized -g1)
+                      -Wno-maybe-uninitialized -g1 -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
