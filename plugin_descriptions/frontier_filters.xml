@@ -38,12 +38,13 @@
     <param name="radius" type="double" default="0.5" min="0" max="100" description="m"/>
   </class>
   <class name="acslam::MeanShiftFilter" type="acslam::MeanShiftFilter" base_class_type="acslam::FrontierFilter">
-    <description>rrt_exploration's filter: flat-kernel mean shift of the points (bandwidth), then centres with an occupied cell within clearance or less than min_gain m2 unknown within gain_radius are deleted.</description>
+    <description>rrt_exploration's filter: flat-kernel mean shift of the points (bandwidth), then centres with an occupied cell within clearance or less than min_gain m2 unknown within gain_radius are deleted (or, with blocked: repair, moved to the nearest member point that passes).</description>
     <param name="map" type="string" default="merged" choices="local,merged,iou" description="map the clearance and gain are measured on"/>
     <param name="bandwidth" type="double" default="0.3" min="0.01" max="100" description="mean-shift bandwidth (m)"/>
     <param name="clearance" type="double" default="0.2" min="0" max="10" description="a centre with an occupied cell this close (m) is deleted (the costmap &gt; 70 test)"/>
     <param name="gain_radius" type="double" default="0.5" min="0.01" max="100" description="radius of the gain test (m): 0.5 * info_radius"/>
     <param name="min_gain" type="double" default="0.2" min="0" max="1e6" description="least unknown area (m2) within gain_radius"/>
     <param name="occupied_threshold" type="int" default="65" min="1" max="100" description="cells with value &gt;= this are obstacles"/>
+    <param name="blocked" type="string" default="delete" choices="delete,repair" description="a centre that fails the clearance or gain test: deleted (rrt_exploration), or replaced by its cluster's member point nearest to it that passes both (deleted when none does)"/>
   </class>
 </library>

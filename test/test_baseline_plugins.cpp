@@ -395,6 +395,30 @@ TEST(MeanShiftFilter, DeletesCentresNearObstaclesOrWithoutGain) {
   EXPECT_TRUE(f->filter(ctx, {pointFrontier(4.5, 3.0)}).empty());  // no unknown area left there
 }
 
+TEST(MeanShiftFilter, RepairMovesABlockedCentreToItsNearestFreeMember) {
+  GridMap m(60, 60, 0.1, {0, 0, 0});  // all unknown
+  for (int y = 0; y < 60; ++y) m.set(30, y, 100);  // a wall at x = 3.05
+  ExplorationContext ctx;
+  ctx.robots = {robot("robot_0", 0, 0)};
+  ctx.merged_map = &m;
+  // one cluster (bandwidth 1.5) whose mean (3.05, 3.0) lies on the wall; members at 2.2, 2.7, 3.5, 3.8
+  const Frontiers pts = {pointFrontier(2.2, 3.0), pointFrontier(2.7, 3.0), pointFrontier(3.5, 3.0), pointFrontier(3.8, 3.0)};
+  auto del = makePlugin<MeanShiftFilter>("acslam::FrontierFilter", "acslam::MeanShiftFilter", {{"bandwidth", 1.5}});
+  EXPECT_TRUE(del->filter(ctx, pts).empty()) << "rrt_exploration's rule deletes the centre";
+  auto rep = makePlugin<MeanShiftFilter>("acslam::FrontierFilter", "acslam::MeanShiftFilter",
+                                         {{"bandwidth", 1.5}, {"blocked", std::string("repair")}});
+  Frontiers out = rep->filter(ctx, pts);
+  ASSERT_EQ(out.size(), 1u);
+  // the nearest member, 2.7 (0.35 m away, and 0.35 m from the wall: clear of the 0.2 m clearance)
+  EXPECT_NEAR(out[0].point.x, 2.7, 1e-9);
+  EXPECT_NEAR(out[0].point.y, 3.0, 1e-9);
+  EXPECT_EQ(out[0].size, 4) << "the cluster keeps its member count";
+  // every member blocked too: deleted
+  for (int y = 0; y < 60; ++y)
+    for (int x = 20; x < 40; ++x) m.set(x, y, 100);
+  EXPECT_TRUE(rep->filter(ctx, pts).empty());
+}
+
 // --- RRT frontier detector ---------------------------------------------------------------------
 
 namespace {

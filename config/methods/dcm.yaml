@@ -25,6 +25,7 @@ clusters:
   map: merged
   bandwidth: 1.5
   min_gain: 0.0
+  blocked: repair                      # acslam: a centre on speckle moves to its nearest clear member (rrt_exploration deletes it)
 dcm:
   plugin: acslam::DcmUtility
   lambda_c: 1.5

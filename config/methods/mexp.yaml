@@ -25,6 +25,7 @@ mean_shift:
   plugin: acslam::MeanShiftFilter
   map: local
   bandwidth: 0.3
+  blocked: repair                      # acslam: a centre on speckle moves to its nearest clear member (rrt_exploration deletes it)
 blacklist:
   plugin: acslam::BlacklistFilter
   radius: 0.5

@@ -150,6 +150,7 @@ void MeanShiftFilter::onInitialize() {
   gain_radius_ = p.getDouble("gain_radius");
   min_gain_ = p.getDouble("min_gain");
   thr_.occupied_from = static_cast<int>(p.getInt("occupied_threshold"));
+  repair_ = p.getString("blocked") == "repair";
 }
 
 Frontiers MeanShiftFilter::meanShift(const Frontiers& points, double bandwidth) {
@@ -197,6 +198,18 @@ Frontiers MeanShiftFilter::meanShift(const Frontiers& points, double bandwidth) 
   return out;
 }
 
+bool MeanShiftFilter::passes(const GridMap& map, const Point2D& p) const {
+  const int r = static_cast<int>(std::ceil(clearance_ / map.resolution()));
+  const Cell cc = map.worldToCellUnchecked(p);
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      if (!map.inBounds(cc.x + dx, cc.y + dy)) continue;
+      if (distance(map.cellCenter(cc.x + dx, cc.y + dy), p) > clearance_) continue;
+      if (thr_.isOccupied(map.at(cc.x + dx, cc.y + dy))) return false;
+    }
+  return unknownAreaDisc(map, p, gain_radius_) >= min_gain_;
+}
+
 Frontiers MeanShiftFilter::filter(const ExplorationContext& context, Frontiers frontiers) {
   requireInitialized("MeanShiftFilter::filter");
   if (frontiers.empty()) return frontiers;
@@ -205,19 +218,25 @@ Frontiers MeanShiftFilter::filter(const ExplorationContext& context, Frontiers f
   const GridMap* map = context.map(map_);
   if (!map || map->empty()) return centres;
   Frontiers out;
-  const int r = static_cast<int>(std::ceil(clearance_ / map->resolution()));
   for (const Frontier& c : centres) {
-    const Cell cc = map->worldToCellUnchecked(c.point);
-    bool blocked = false;
-    for (int dy = -r; dy <= r && !blocked; ++dy)
-      for (int dx = -r; dx <= r && !blocked; ++dx) {
-        if (!map->inBounds(cc.x + dx, cc.y + dy)) continue;
-        if (distance(map->cellCenter(cc.x + dx, cc.y + dy), c.point) > clearance_) continue;
-        blocked = thr_.isOccupied(map->at(cc.x + dx, cc.y + dy));
-      }
-    if (blocked) continue;
-    if (unknownAreaDisc(*map, c.point, gain_radius_) < min_gain_) continue;
-    out.push_back(c);
+    if (passes(*map, c.point)) {
+      out.push_back(c);
+      continue;
+    }
+    if (!repair_) continue;
+    // the cluster's members (the flat kernel's support around the centre), nearest first
+    const Frontier* best = nullptr;
+    double best_d = 0;
+    for (const Frontier& q : frontiers) {
+      const double d = distance(q.point, c.point);
+      if (d > bandwidth_ || (best && d >= best_d) || !passes(*map, q.point)) continue;
+      best = &q;
+      best_d = d;
+    }
+    if (!best) continue;
+    Frontier f = c;
+    f.point = best->point;
+    out.push_back(f);
   }
   return out;
 }

@@ -79,8 +79,12 @@ class MeanShiftFilter : public FrontierFilter {
   void onInitialize() override;
 
  private:
+  // a centre that fails the tests: deleted (rrt_exploration), or replaced by the cluster's member
+  // point nearest to it that passes them ("repair"; deleted when none does)
+  bool passes(const GridMap& map, const Point2D& p) const;
   std::string map_ = "merged";
   double bandwidth_ = 0.3, clearance_ = 0.2, gain_radius_ = 0.5, min_gain_ = 0.2;
+  bool repair_ = false;
   OccupancyThresholds thr_;
 };
 
