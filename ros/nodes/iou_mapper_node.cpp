@@ -40,12 +40,9 @@ int main(int argc, char** argv) {
   for (std::size_t i : ground)
     subs.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(team.agents[i].name + "/map", 1,
                                                          [&, i](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-                                                           try {
-                                                             maps[i] = inCommonFrame(fromOccupancyGrid(*m), team.agents[i].start);
-                                                           } catch (const std::exception& e) {
-                                                             ROS_ERROR_THROTTLE(5.0, "iou_mapper: %s/map dropped: %s",
-                                                                                team.agents[i].name.c_str(), e.what());
-                                                           }
+                                                           GridMap g;
+                                                           if (!dist::readGrid(*m, &g, "iou_mapper: " + team.agents[i].name + "/map")) return;
+                                                           maps[i] = inCommonFrame(g, team.agents[i].start);
                                                          }));
   ros::Publisher map_pub = nh.advertise<nav_msgs::OccupancyGrid>(dist::kIouMapTopic, 1, true);
   ros::Publisher area_pub = nh.advertise<std_msgs::Float64>("/acslam/iou_area", 1, true);

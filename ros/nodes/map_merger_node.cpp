@@ -45,13 +45,10 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < n; ++i)
     subs.push_back(nh.subscribe<nav_msgs::OccupancyGrid>(team.agents[i].name + "/map", 1,
                                                          [&, i](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-                                                           try {
-                                                             maps[i] = inCommonFrame(fromOccupancyGrid(*m), team.agents[i].start);
-                                                             stamp[i] = m->header.stamp.toSec();
-                                                           } catch (const std::exception& e) {
-                                                             ROS_ERROR_THROTTLE(5.0, "map_merger: %s/map dropped: %s",
-                                                                                team.agents[i].name.c_str(), e.what());
-                                                           }
+                                                           GridMap g;
+                                                           if (!dist::readGrid(*m, &g, "map_merger: " + team.agents[i].name + "/map")) return;
+                                                           maps[i] = inCommonFrame(g, team.agents[i].start);
+                                                           stamp[i] = m->header.stamp.toSec();
                                                          }));
   ros::Publisher merged_pub = nh.advertise<nav_msgs::OccupancyGrid>(dist::kMergedMapTopic, 1, true);
   ros::Publisher team_pub = nh.advertise<nav_msgs::OccupancyGrid>(dist::kTeamMapTopic, 1, true);
