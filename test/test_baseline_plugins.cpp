@@ -380,12 +380,24 @@ TEST(MeanShiftFilter, TwoClustersGiveTwoCentresAtTheirMeans) {
   EXPECT_EQ(MeanShiftFilter::meanShift(pts, 10.0).size(), 1u);
 }
 
-TEST(MeanShiftFilter, DeletesCentresNearObstaclesOrWithoutGain) {
-  GridMap m(60, 60, 0.1, {0, 0, 0});  // all unknown
-  for (int y = 0; y < 60; ++y) m.set(15, y, 100);  // a wall at x = 1.55
+namespace {
+// A 6 x 6 m unknown map with a wall along the cell column `wall_x`, as the merged map of a
+// one-robot context.
+struct WalledUnknown {
+  GridMap m{60, 60, 0.1, {0, 0, 0}};
   ExplorationContext ctx;
-  ctx.robots = {robot("robot_0", 0, 0)};
-  ctx.merged_map = &m;
+  explicit WalledUnknown(int wall_x) {
+    for (int y = 0; y < 60; ++y) m.set(wall_x, y, 100);
+    ctx.robots = {robot("robot_0", 0, 0)};
+    ctx.merged_map = &m;
+  }
+};
+}  // namespace
+
+TEST(MeanShiftFilter, DeletesCentresNearObstaclesOrWithoutGain) {
+  WalledUnknown w(15);  // a wall at x = 1.55
+  GridMap& m = w.m;
+  const ExplorationContext& ctx = w.ctx;
   auto f = makePlugin<MeanShiftFilter>("acslam::FrontierFilter", "acslam::MeanShiftFilter");
   Frontiers out = f->filter(ctx, {pointFrontier(1.5, 3.0), pointFrontier(4.0, 3.0)});
   ASSERT_EQ(out.size(), 1u);  // the one at the wall is deleted
@@ -396,11 +408,9 @@ TEST(MeanShiftFilter, DeletesCentresNearObstaclesOrWithoutGain) {
 }
 
 TEST(MeanShiftFilter, RepairMovesABlockedCentreToItsNearestFreeMember) {
-  GridMap m(60, 60, 0.1, {0, 0, 0});  // all unknown
-  for (int y = 0; y < 60; ++y) m.set(30, y, 100);  // a wall at x = 3.05
-  ExplorationContext ctx;
-  ctx.robots = {robot("robot_0", 0, 0)};
-  ctx.merged_map = &m;
+  WalledUnknown w(30);  // a wall at x = 3.05
+  GridMap& m = w.m;
+  const ExplorationContext& ctx = w.ctx;
   // one cluster (bandwidth 1.5) whose mean (3.05, 3.0) lies on the wall; members at 2.2, 2.7, 3.5, 3.8
   const Frontiers pts = {pointFrontier(2.2, 3.0), pointFrontier(2.7, 3.0), pointFrontier(3.5, 3.0), pointFrontier(3.8, 3.0)};
   auto del = makePlugin<MeanShiftFilter>("acslam::FrontierFilter", "acslam::MeanShiftFilter", {{"bandwidth", 1.5}});
