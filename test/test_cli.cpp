@@ -295,24 +295,26 @@ TEST(ExperimentCli, InjectedFaultsAreSurvived) {
     return readCsv(dir + "/" + name + "/timeseries.csv");
   };
   auto num = [](const std::string& s) { return std::stod(s); };
-  // camera blackout of robot_0 for 20 - 30 s: LOST inside the window, a re-localization, tracking again after
-  auto ts = run("blackout", "{type: camera_blackout, agent: robot_0, start: 20, duration: 10}");
+  // camera blackout of robot_0 for 45 - 55 s (after its first goals, so that it has saved goals
+  // to re-localize to): LOST inside the window, a re-localization, tracking again after
+  auto ts = run("blackout", "{type: camera_blackout, agent: robot_0, start: 45, duration: 10}");
   ASSERT_GT(ts["t"].size(), 12u);
-  std::size_t in_window = 0, at20 = 0, ok_after = 0;
+  std::size_t in_window = 0, at_start = 0, ok_after = 0;
   for (std::size_t k = 0; k < ts["t"].size(); ++k) {
     const double t = num(ts["t"][k]);
-    if (t == 20.0) at20 = k;
-    if (t > 20.0 && t < 30.0) {
+    if (t == 45.0) at_start = k;
+    if (t > 45.0 && t < 55.0) {
       ++in_window;
       EXPECT_EQ(ts["robot_0_slam"][k], "lost") << "t = " << t;
     }
-    if (t > 30.0 && t <= 60.0 && ts["robot_0_slam"][k] == "ok") ++ok_after;
+    if (t > 55.0 && ts["robot_0_slam"][k] == "ok") ++ok_after;
   }
   EXPECT_GT(in_window, 0u);
   EXPECT_GT(ok_after, 0u) << "SLAM never tracked again after the blackout";
-  const std::size_t at40 = at20 + 4;
-  EXPECT_GT(num(ts["robot_0_lost_events"][at40]), num(ts["robot_0_lost_events"][at20]));
-  EXPECT_GT(num(ts["robot_0_relocalizations"][at40]), num(ts["robot_0_relocalizations"][at20]));
+  ASSERT_GT(at_start, 0u);
+  const std::size_t later = std::min(at_start + 5, ts["t"].size() - 1);  // 25 s on
+  EXPECT_GT(num(ts["robot_0_lost_events"][later]), num(ts["robot_0_lost_events"][at_start]));
+  EXPECT_GT(num(ts["robot_0_relocalizations"][later]), num(ts["robot_0_relocalizations"][at_start]));
   const std::string s = readFile(dir + "/blackout/summary.json");
   EXPECT_TRUE(has(s, "\"faults\": [{\"type\": \"camera_blackout\", \"agent\": \"robot_0\"")) << s;
 

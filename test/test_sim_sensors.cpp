@@ -2,6 +2,9 @@
 // puts it, the down-looking UAV camera, the laser, and ORB keypoints on textured and plain walls.
 #include <cmath>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "acslam/sim/simulator.h"
 #include "acslam/sim/visualize.h"
 #include "sim_helpers.h"
@@ -129,4 +132,24 @@ TEST(Camera, TextureIsDeterministicAndDensityControlsIt) {
   }
   EXPECT_GT(spots_dense, 800);
   EXPECT_LT(spots_sparse, 150);
+}
+
+// The optical blur (camera.blur_sigma) is a Gaussian on the intensity image of the simulator's
+// camera; depth stays exact; an out-of-range sigma names the key.
+TEST(Camera, BlurSigmaBlursIntensityOnly) {
+  const std::string room = "name: room\n" + roomWalls();
+  const auto sharp = worldFrom(room + "robots: [{name: r, pose: [1.5, 2.5, 0.0]}]\n");
+  const auto soft = worldFrom(room + "robots: [{name: r, pose: [1.5, 2.5, 0.0], camera: {blur_sigma: 0.9}}]\n");
+  ASSERT_DOUBLE_EQ(soft->spec.robots[0].camera.blur_sigma, 0.9);
+  Simulator a(*sharp, {0.01, 1}), b(*soft, {0.01, 1});
+  CameraFrame fa, fb;
+  a.renderCamera(0, &fa);
+  b.renderCamera(0, &fb);
+  cv::Mat expected;
+  cv::GaussianBlur(fa.intensity, expected, cv::Size(0, 0), 0.9, 0.9, cv::BORDER_REPLICATE);
+  EXPECT_EQ(cv::norm(fb.intensity, expected, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(fb.intensity, fa.intensity, cv::NORM_INF), 10.0) << "the textured walls should change";
+  EXPECT_EQ(cv::norm(fb.depth, fa.depth, cv::NORM_INF), 0.0);
+  const std::string e = worldError(room + "robots: [{name: r, pose: [1.5, 2.5, 0.0], camera: {blur_sigma: 6}}]\n");
+  EXPECT_NE(e.find("robots[0].camera.blur_sigma' = '6' is out of range [0, 5]"), std::string::npos) << e;
 }

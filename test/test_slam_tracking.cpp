@@ -224,6 +224,50 @@ TEST(Tracker, TurnsLostInFrontOfAPlainWallAndRecovers) {
   RecordProperty("final_error_mm", static_cast<int>(1000 * err_ok));
 }
 
+// A turn in place at the path follower's top rate (1.2 rad/s, 14 deg per 5 Hz frame) leaves
+// the reference keyframe up to 29 deg behind; the previous-frame fallback tracks against the last
+// frame instead. Two trackers see the same frames, one without the fallback.
+TEST(Tracker, PreviousFrameFallbackKeepsAFastTurnTracked) {
+  auto w = sim::openWorld(sourceDir() + "/worlds/house.yaml");
+  for (auto& r : w->spec.robots) {
+    r.camera.rate_hz = 5.0;
+    r.camera.blur_sigma = 0.9;  // the experiment's camera
+  }
+  sim::Simulator sim(*w, {0.01, 7});
+  const sim::CameraSpec spec = w->spec.robots[0].camera;
+  const Eigen::Isometry3d base_T_cam = sim::CameraPose{0, 0, spec.mount_height, 0, 0}.toIsometry();
+  const Pose2D spawn = w->spec.robots[0].pose;
+  TrackerParams without;
+  without.previous_frame_fallback = false;
+  Tracker with_fallback(cameraOf(spec)), no_fallback(cameraOf(spec), without);
+  OrbExtractor orb;
+  double err = 0.0;
+  sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
+    if (i != 0) return;
+    const Pose2D o = sim.odometry(0);
+    const Eigen::Isometry3d odom_T_cam = basePose(o.x, o.y, o.yaw) * base_T_cam;
+    const RgbdFrame frame = orb.extract(f.intensity, f.depth, cameraOf(spec), f.stamp);
+    const TrackResult res = with_fallback.track(frame, &odom_T_cam);
+    no_fallback.track(frame, &odom_T_cam);
+    const sim::BodyState s = sim.truth(0);
+    const Eigen::Isometry3d truth = basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam;
+    err = (res.world_T_camera.translation() - truth.translation()).norm();
+  });
+  for (int k = 0; k < 50; ++k) sim.step();  // initialise
+  for (int k = 0; k < static_cast<int>(2 * 2 * M_PI / 1.2 / 0.01); ++k) {  // two full turns
+    sim.setCommand(0, 0.0, 1.2);
+    sim.step();
+  }
+  RecordProperty("lost_with_fallback", with_fallback.lostEvents());
+  RecordProperty("lost_without_fallback", no_fallback.lostEvents());
+  EXPECT_LT(with_fallback.lostEvents(), no_fallback.lostEvents());
+  EXPECT_LE(with_fallback.lostEvents(), 1);
+  std::size_t tracking_edges = 0;
+  for (const auto& e : with_fallback.edges()) tracking_edges += e.type != PoseGraphEdge::Type::LoopClosure;
+  EXPECT_EQ(tracking_edges + 1, with_fallback.keyframes().size()) << "one tracking edge per keyframe";
+  EXPECT_LT(err, 0.10) << "final pose error (m)";
+}
+
 TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   // One lap around the corridor loop (28 m) with noisy odometry, driven by a pure-pursuit
   // script on the true pose (the test's driver, not the SLAM). Two trackers see the same

@@ -459,6 +459,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   auto world = acslam::sim::openWorld(o.world);
   for (auto& r : world->spec.robots) {
     r.camera.depth_noise = 0.0012;
+    r.camera.blur_sigma = 0.9;  // lens and pixel area (CameraSpec::blur_sigma)
     if (r.type == AgentType::Uav) r.camera.max_range = 8.0;  // from 5 m the floor is beyond 5 m
   }
   acslam::sim::Simulator sim(*world, {0.01, o.seed});
@@ -484,6 +485,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       p.mapper.z_max = 100.0 - r.altitude;
       p.mapper.max_range = 8.0;
       p.mapper.resolution = 0.10;  // as the authors' octomap_server; the UAV's rays are long
+      p.tracker.kf_translation = acslam::sim::uavKeyframeTranslation(r);
     }
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);

@@ -189,6 +189,7 @@ std::string Summary::toJson() const {
 void configureCameras(std::vector<sim::RobotSpec>& robots, const Settings& st) {
   for (auto& r : robots) {
     r.camera.depth_noise = 0.0012;
+    r.camera.blur_sigma = 0.9;  // lens and pixel area (CameraSpec::blur_sigma)
     r.camera.rate_hz = st.slam_rate;  // render only the frames the SLAM uses
     if (r.type == AgentType::Uav) r.camera.max_range = 8.0;  // from 5 m the floor is beyond 5 m
   }
@@ -204,6 +205,7 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st) {
     p.mapper.z_max = 100.0 - r.altitude;
     p.mapper.max_range = 8.0;
     p.mapper.resolution = 0.10;
+    p.tracker.kf_translation = sim::uavKeyframeTranslation(r);
   }
   return p;
 }

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 namespace acslam {
 namespace sim {
 namespace {
@@ -139,6 +141,11 @@ void Simulator::renderCamera(std::size_t i, CameraFrame* out) {
     out->depth.setTo(0.0f);
   } else {
     renderer_.render(spec, cameraPose(i), out);
+    if (spec.blur_sigma > 0.0) {
+      cv::Mat blurred;  // a new buffer: the caller may still hold the previous frame's
+      cv::GaussianBlur(out->intensity, blurred, cv::Size(0, 0), spec.blur_sigma, spec.blur_sigma, cv::BORDER_REPLICATE);
+      out->intensity = blurred;
+    }
   }
   if (spec.depth_noise > 0.0) {
     std::normal_distribution<float> n01(0.0f, 1.0f);

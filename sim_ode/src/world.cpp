@@ -148,7 +148,7 @@ class Reader {
 
 CameraSpec readCamera(const std::string& file, const YAML::Node& n, const std::string& path, CameraSpec c) {
   Reader r(file, n, path,
-           {"width", "height", "hfov_deg", "min_range", "max_range", "mount_height", "pitch_deg", "rate_hz", "depth_noise"});
+           {"width", "height", "hfov_deg", "min_range", "max_range", "mount_height", "pitch_deg", "rate_hz", "depth_noise", "blur_sigma"});
   c.width = r.integer("width", c.width, 8, 640);
   c.height = r.integer("height", c.height, 8, 480);
   c.hfov_deg = r.number("hfov_deg", c.hfov_deg, 10.0, 150.0);
@@ -159,6 +159,7 @@ CameraSpec readCamera(const std::string& file, const YAML::Node& n, const std::s
   c.pitch_deg = r.number("pitch_deg", c.pitch_deg, -90.0, 90.0);
   c.rate_hz = r.number("rate_hz", c.rate_hz, 0.1, 100.0);
   c.depth_noise = r.number("depth_noise", c.depth_noise, 0.0, 0.1);
+  c.blur_sigma = r.number("blur_sigma", c.blur_sigma, 0.0, 5.0);
   return c;
 }
 

@@ -48,13 +48,19 @@ TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double
   const TrackResult r = tracker_.track(f, odom_base ? &odom_T_cam : nullptr);
   timing_.tracking_s += since(t0);
   ++timing_.frames;
+  const auto& kfs = tracker_.keyframes();
   if (r.new_keyframe) {
     t0 = Clock::now();
-    if (params_.dense) kf_depth_.push_back(depth.clone());
-    ++timing_.keyframes;
+    // one new keyframe, or two when the tracker's previous-frame fallback made the previous
+    // frame a keyframe before this one
+    const std::size_t first_new = kf_depth_count_;
+    if (params_.dense)
+      for (std::size_t i = first_new; i < kfs.size(); ++i)
+        kf_depth_.push_back(kfs[i].stamp == stamp ? depth.clone() : previous_depth_.clone());
+    timing_.keyframes += static_cast<long>(kfs.size() - first_new);
+    kf_depth_count_ = kfs.size();
     if (r.loop_closed) {
       double shift = 0.0;
-      const auto& kfs = tracker_.keyframes();
       for (std::size_t i = 0; i < inserted_at_.size() && i < kfs.size(); ++i)
         shift = std::max(shift, (kfs[i].world_T_camera.translation() - inserted_at_[i]).norm());
       rebuild_pending_ |= shift >= params_.rebuild_min_shift;
@@ -67,10 +73,11 @@ TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double
       rebuild_pending_ = false;
       last_rebuild_ = stamp;
     } else {
-      insertKeyframe(tracker_.keyframes().back());
+      for (std::size_t i = first_new; i < kfs.size(); ++i) insertKeyframe(kfs[i]);
     }
     timing_.mapping_s += since(t0);
   }
+  if (params_.dense) previous_depth_ = depth.clone();
   return r;
 }
 

@@ -139,10 +139,25 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
   }
 
   if (state_ == SlamState::Ok) {
-    const Keyframe& ref = keyframes_[static_cast<std::size_t>(ref_)];
-    RigidEstimate est = estimateAgainst(ref, frame, &r.matches, &predicted);
+    RigidEstimate est = estimateAgainst(keyframes_[static_cast<std::size_t>(ref_)], frame, &r.matches, &predicted);
+    bool good = est.ok && (!odom || plausible(est.T, predicted));
+    if (!good && params_.previous_frame_fallback && have_previous_) {
+      // the previous frame becomes the reference (its edge from the old reference is its own
+      // estimate) and the frame is tracked against it
+      addKeyframe(previous_, previous_pose_, PoseGraphEdge::Type::Tracking, previous_info_);
+      r.new_keyframe = true;
+      have_previous_ = false;
+      int m = 0;
+      RigidEstimate e2 = estimateAgainst(keyframes_.back(), frame, &m, &predicted);
+      if (e2.ok && (!odom || plausible(e2.T, predicted))) {
+        est = std::move(e2);
+        r.matches = m;
+        good = true;
+      }
+    }
     r.inliers = static_cast<int>(est.inliers.size());
-    if (est.ok && (!odom || plausible(est.T, predicted))) {
+    if (good) {
+      const Keyframe& ref = keyframes_[static_cast<std::size_t>(ref_)];
       world_T_camera_ = est.T;
       const Eigen::Isometry3d d = ref.world_T_camera.inverse() * est.T;
       const bool moved = d.translation().norm() > params_.kf_translation ||
@@ -150,15 +165,24 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
       if ((moved || r.inliers < enough) && frame.validPoints() >= enough) {
         addKeyframe(frame, est.T, PoseGraphEdge::Type::Tracking, est.information);
         r.new_keyframe = true;
+        have_previous_ = false;
         if (closeLoop()) {
           world_T_camera_ = keyframes_.back().world_T_camera;
           r.loop_closed = true;
         }
+      } else if (params_.previous_frame_fallback && frame.validPoints() >= enough) {
+        previous_ = frame;
+        previous_pose_ = est.T;
+        previous_info_ = est.information;
+        have_previous_ = true;
+      } else {
+        have_previous_ = false;
       }
       r.state = state_;
       r.world_T_camera = world_T_camera_;
       return r;
     }
+    have_previous_ = false;
     state_ = SlamState::Lost;
     ++lost_events_;
     lost_frames_ = 0;
@@ -191,6 +215,14 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
     state_ = SlamState::Ok;
     ref_ = best_k;
     world_T_camera_ = best.T;
+    // the matched keyframe may be a metre away and barely overlap the next frames: this frame
+    // is the previous-frame fallback's candidate
+    if (params_.previous_frame_fallback && frame.validPoints() >= enough) {
+      previous_ = frame;
+      previous_pose_ = best.T;
+      previous_info_ = best.information;
+      have_previous_ = true;
+    }
     ++relocalizations_;
     r.relocalized = true;
     r.inliers = static_cast<int>(best.inliers.size());

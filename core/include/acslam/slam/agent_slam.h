@@ -26,7 +26,9 @@ struct AgentSlamParams {
   // After a loop closure the map is rebuilt at the next keyframe at least this long (s of
   // frame stamps) after the previous rebuild (a rebuild re-inserts every keyframe: its cost
   // grows with the map): bursts of closures cost one rebuild.
-  double rebuild_min_interval = 60.0;
+  // (120 s: each rebuild re-inserts every keyframe, and at 60 s the rebuilds were most of the
+  // mapping time of a 900 s run)
+  double rebuild_min_interval = 120.0;
   // ... and only when some keyframe moved at least this far from where it was inserted (m):
   // smaller corrections leave the map within a voxel of the corrected poses.
   double rebuild_min_shift = 0.10;
@@ -69,8 +71,9 @@ class AgentSlam {
   OrbExtractor orb_;
   Tracker tracker_;
   OctoMapper mapper_;
-  cv::Mat last_depth_;
   std::vector<cv::Mat> kf_depth_;  // dense mode: the keyframes' depth images
+  cv::Mat previous_depth_;         // dense mode: the previous frame's (it may become a keyframe)
+  std::size_t kf_depth_count_ = 0;  // keyframes handled so far
   AgentSlamTiming timing_;
   std::vector<Eigen::Vector3d> insert_points_;  // insertKeyframe's scratch
   std::vector<Eigen::Vector3d> inserted_at_;  // keyframe positions used in the current map

@@ -56,6 +56,13 @@ struct TrackerParams {
   // keyframe would close a loop with the same place; one closure per pass is enough and each
   // costs a graph optimisation.
   int loop_min_spacing = 10;
+  // When a frame fails against the reference keyframe, the previous frame (tracked OK against
+  // it, so its pose and information are known) becomes a keyframe and the frame is tracked
+  // against that: a turn of 14 deg per frame (the path follower's 1.2 rad/s at 5 Hz) can leave
+  // the reference 29 deg behind, too far for the ORB matches, while the previous frame is one
+  // frame's motion away. ORB-SLAM2 gets the same from its local map. After a relocalization the
+  // relocalized frame is that candidate (the matched keyframe may barely overlap what follows).
+  bool previous_frame_fallback = true;
 };
 
 struct Keyframe {
@@ -78,7 +85,7 @@ struct TrackResult {
   Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();
   int matches = 0;
   int inliers = 0;
-  bool new_keyframe = false;
+  bool new_keyframe = false;  // at least one keyframe was added (two with the previous-frame fallback)
   bool relocalized = false;
   bool became_lost = false;
   bool loop_closed = false;
@@ -121,6 +128,11 @@ class Tracker {
   int ref_ = -1;
   int lost_events_ = 0, relocalizations_ = 0, lost_frames_ = 0, loop_closures_ = 0;
   int last_loop_kf_ = -1000000;
+  // the previous frame when it was tracked OK against the reference and did not become a keyframe
+  bool have_previous_ = false;
+  RgbdFrame previous_;
+  Eigen::Isometry3d previous_pose_ = Eigen::Isometry3d::Identity();
+  Matrix6d previous_info_ = Matrix6d::Identity();
   PoseGraph graph_;
 };
 

@@ -3,6 +3,7 @@
 // the sensor specification a real robot's URDF and CameraInfo would give, not ground truth.)
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -32,6 +33,11 @@ inline Eigen::Isometry3d baseToCamera(const RobotSpec& r) {
                     r.camera.pitch_deg * M_PI / 180.0}
       .toIsometry();
 }
+
+// The UAV SLAM's keyframe translation (m): a tenth of its altitude, the same share of the
+// scene depth as the ground robots' 0.25 m at their 2 - 3 m; with 0.25 m the UAV (1 m/s, 5 Hz,
+// 5 m up) made a keyframe at nearly every frame. Never below the tracker's 0.25 m default.
+inline double uavKeyframeTranslation(const RobotSpec& r) { return std::max(0.25, 0.1 * r.altitude); }
 
 // A planar pose as an isometry (z = 0).
 inline Eigen::Isometry3d planarIsometry(double x, double y, double yaw) {

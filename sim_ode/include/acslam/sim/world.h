@@ -60,6 +60,11 @@ struct CameraSpec {
   // Depth noise: Gaussian with standard deviation depth_noise * z^2 (a Kinect-like model; 0.0012
   // gives 5 mm at 2 m and 19 mm at 4 m); 0 = exact depth.
   double depth_noise = 0.0;
+  // Optical blur of the intensity image: a Gaussian point spread function of this standard
+  // deviation (pixels), the lens and the pixel's area that a point-sampled render lacks; 0 = none.
+  // Without it the 6 cm texels alias at a few pixels each and ORB keypoints barely repeat
+  // between frames a few degrees apart (see the README's SLAM section).
+  double blur_sigma = 0.0;
   double fx() const;
   double fy() const { return fx(); }
   // Principal point in the OpenCV / ROS convention (pixel centres at integer coordinates): the
