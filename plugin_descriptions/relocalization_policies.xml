@@ -2,7 +2,8 @@
   <class name="acslam::SavedGoalEntropyPolicy" type="acslam::SavedGoalEntropyPolicy" base_class_type="acslam::RelocalizationPolicy">
     <description>The paper's algorithm 3: when SLAM is LOST or edge D-opt exceeds d_max, go to the saved goal with the largest 1 - mean entropy along the ray to it.</description>
     <param name="d_max" type="double" default="1.5" min="0" max="1e12" description="D_MAX, in the units of dopt_reference"/>
-    <param name="dopt_reference" type="string" default="initial" choices="initial,absolute" description="initial: D-opt relative to the robot's first value; absolute: as the SLAM reports it"/>
+    <param name="dopt_reference" type="string" default="initial" choices="initial,absolute" description="initial: D-opt relative to the robot's value once its pose graph has reference_edges edges; absolute: as the SLAM reports it"/>
+    <param name="reference_edges" type="int" default="50" min="1" max="100000" description="edges in the robot's pose graph before its D-opt becomes the reference (dopt_reference: initial); until then only LOST triggers"/>
     <param name="trigger_on_lost" type="bool" default="true" description="trigger when SLAM is LOST"/>
     <param name="min_saved_goals" type="int" default="1" min="1" max="1000" description="fewest eligible saved goals to trigger (the authors' code: more than 3)"/>
     <param name="min_distance" type="double" default="0.5" min="0" max="100" description="saved goals nearer than this (m) are not eligible"/>

@@ -346,6 +346,34 @@ TEST(SavedGoalEntropyPolicy, DoptBelowAndAboveDmax) {
   EXPECT_EQ(p->decide(f.ctx).action, RelocalizationDecision::Action::GoTo);
 }
 
+// With a pose graph in the context the reference waits for reference_edges edges: the first
+// edges (a turn on the spot at a close wall) are far more certain than the average ever is again.
+TEST(SavedGoalEntropyPolicy, ReferenceWaitsForReferenceEdges) {
+  RelocFixture f;
+  PoseGraphView g;
+  f.ctx.robots[0].pose_graph = &g;
+  auto p = make<SavedGoalEntropyPolicy>("acslam::RelocalizationPolicy", "acslam::SavedGoalEntropyPolicy",
+                                        {{"reference_edges", 5}});
+  g.edges.resize(4);
+  f.ctx.robots[0].dopt = 1e-6;  // 4 edges: no reference yet, no D-opt trigger
+  EXPECT_EQ(p->scaledDopt(f.ctx), 0.0);
+  EXPECT_EQ(p->decide(f.ctx).action, RelocalizationDecision::Action::None);
+  g.edges.resize(5);
+  f.ctx.robots[0].dopt = 2e-4;  // the reference
+  EXPECT_DOUBLE_EQ(p->scaledDopt(f.ctx), 1.0);
+  f.ctx.robots[0].dopt = 2.9e-4;
+  EXPECT_EQ(p->decide(f.ctx).action, RelocalizationDecision::Action::None);
+  f.ctx.robots[0].dopt = 3.1e-4;
+  EXPECT_EQ(p->decide(f.ctx).action, RelocalizationDecision::Action::GoTo);
+  // a LOST robot triggers before the reference exists
+  RelocFixture l;
+  PoseGraphView empty;
+  l.ctx.robots[0].pose_graph = &empty;
+  l.ctx.robots[0].slam_state = SlamState::Lost;
+  auto q = make<SavedGoalEntropyPolicy>("acslam::RelocalizationPolicy", "acslam::SavedGoalEntropyPolicy");
+  EXPECT_EQ(q->decide(l.ctx).action, RelocalizationDecision::Action::GoTo);
+}
+
 TEST(SavedGoalEntropyPolicy, AbsoluteScaleAndSavedGoalMinimum) {
   RelocFixture f;
   auto p = make<SavedGoalEntropyPolicy>("acslam::RelocalizationPolicy", "acslam::SavedGoalEntropyPolicy",

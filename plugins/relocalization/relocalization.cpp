@@ -14,6 +14,7 @@ void SavedGoalEntropyPolicy::onInitialize() {
   map_ = p.getString("map");
   d_max_ = p.getDouble("d_max");
   relative_ = p.getString("dopt_reference") == "initial";
+  reference_edges_ = static_cast<std::size_t>(p.getInt("reference_edges"));
   min_saved_ = static_cast<int>(p.getInt("min_saved_goals"));
   min_distance_ = p.getDouble("min_distance");
   cooldown_ = p.getDouble("cooldown");
@@ -26,6 +27,11 @@ double SavedGoalEntropyPolicy::scaledDopt(const ExplorationContext& context) {
   auto it = reference_.find(self.name);
   if (it == reference_.end()) {
     if (self.dopt <= 0.0) return 0.0;
+    // warm-up: the first edges (a robot turning on the spot at a close wall) are far more
+    // certain than the graph's average will ever be again; a reference taken from them keeps
+    // D-opt / reference above D_MAX for the whole run. Without a pose graph in the context the
+    // first value is the reference.
+    if (self.pose_graph && self.pose_graph->edges.size() < reference_edges_) return 0.0;
     it = reference_.emplace(self.name, self.dopt).first;
   }
   return self.dopt / it->second;

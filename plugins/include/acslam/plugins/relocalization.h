@@ -2,8 +2,9 @@
 // - SavedGoalEntropyPolicy, the paper's algorithm 3: when SLAM is LOST or the robot's edge
 //   D-optimality exceeds d_max, go to the saved goal s (a goal the robot reached) with the
 //   largest 1 - H-bar along the straight ray robot -> s (as the authors' code ranks them).
-//   D-opt is compared as dopt / reference, the reference being the first non-zero value the
-//   robot reported (dopt_reference: initial), or as is (absolute); see the README on the scale.
+//   D-opt is compared as dopt / reference, the reference being the robot's value once its pose
+//   graph has reference_edges edges (dopt_reference: initial; until then only LOST triggers),
+//   or as is (absolute); see the README on the scale.
 //   Saved goals nearer than min_distance are skipped; after a trigger the policy waits
 //   cooldown s before it triggers again (the authors trigger once per reached goal).
 // - ExplorbRecoveryPolicy, explORB-SLAM's own lost recovery (MEXP): when SLAM is LOST the
@@ -36,6 +37,7 @@ class SavedGoalEntropyPolicy : public RelocalizationPolicy {
   std::string map_ = "merged";
   double d_max_ = 1.5, min_distance_ = 0.5, cooldown_ = 30.0;
   int min_saved_ = 1;
+  std::size_t reference_edges_ = 50;
   bool on_lost_ = true, relative_ = true;
   std::map<std::string, double> reference_, last_trigger_;
 };
