@@ -138,6 +138,36 @@ TEST(SimCli, OracleJsonPictureAndBadInput) {
   EXPECT_TRUE(has(r.out, "--spacing '0' must be > 0")) << r.out;
 }
 
+// bench-orb: one BENCH line whose counts are ordered (inliers <= correct <= matches) and fall
+// with the size of the motion; the blur raises the matches of a 10 deg turn; bad options exit 2.
+TEST(SimCli, OrbRepeatabilityBenchmark) {
+  const std::string sim = ACSLAM_SIM_CLI;
+  const std::string house = sourceDir() + "/worlds/house.yaml";
+  auto bench = [&](const std::string& blur) {
+    const auto r = runCommand(sim + " bench-orb --world " + house + " --poses 6 --blur " + blur);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    const auto at = r.out.rfind("BENCH ");
+    EXPECT_NE(at, std::string::npos) << r.out;
+    return YAML::Load(at == std::string::npos ? "{}" : r.out.substr(at + 6));
+  };
+  const YAML::Node sharp = bench("0"), soft = bench("0.9");
+  ASSERT_EQ(sharp["motions"].size(), 7u);
+  ASSERT_EQ(soft["motions"].size(), 7u);
+  for (const auto& m : soft["motions"]) {
+    EXPECT_LE(m["inliers"].as<double>(), m["correct"].as<double>() + 1e-9);
+    EXPECT_LE(m["correct"].as<double>(), m["matches"].as<double>() + 1e-9);
+  }
+  // turns of 5, 10, 30 deg: fewer matches as the turn grows
+  EXPECT_GT(soft["motions"][2]["matches"].as<double>(), soft["motions"][3]["matches"].as<double>());
+  EXPECT_GT(soft["motions"][3]["matches"].as<double>(), soft["motions"][6]["matches"].as<double>());
+  EXPECT_GT(soft["motions"][3]["correct"].as<double>(), sharp["motions"][3]["correct"].as<double>());
+  for (const char* bad : {"--blur x", "--blur 7", "--features 3", "--nope 1"}) {
+    const auto r = runCommand(sim + " bench-orb --world " + house + " " + std::string(bad));
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.out;
+    EXPECT_EQ(lines(r.out), 1u) << bad << "\n" << r.out;
+  }
+}
+
 TEST(SimCli, WorldInfoAndBadInput) {
   const std::string sim = ACSLAM_SIM_CLI;
   auto r = runCommand(sim + " world-info " + sourceDir() + "/worlds/two_rooms.yaml");

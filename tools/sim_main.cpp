@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -447,6 +448,117 @@ std::map<std::string, std::vector<acslam::Point2D>> loadRoute(const std::string&
 
 // SLAM benchmark: every agent runs AgentSlam (with loop closure) and a twin without loop
 // closure on the same frames; ATE against the true trajectory in each agent's start frame.
+// ORB repeatability on rendered frames: at poses drawn from the reachable free floor, the
+// ground camera renders a frame and a second one after a known motion (forward or a turn);
+// ORB matches (brute force, ratio 0.8), those within 15 cm of where the true motion puts them,
+// and RANSAC inliers (4 cm). What the tracker can expect between a keyframe and a frame.
+int cmdBenchOrb(const std::vector<std::string>& args) {
+  std::string world_file;
+  double blur = 0.9, noise = 0.0012;
+  int features = 300, poses = 40;
+  uint64_t seed = 1;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+    const std::string& v = args[++i];
+    if (a == "--world") world_file = v;
+    else if (a == "--blur") blur = toDouble(a, v);
+    else if (a == "--depth-noise") noise = toDouble(a, v);
+    else if (a == "--features") features = static_cast<int>(toDouble(a, v));
+    else if (a == "--poses") poses = static_cast<int>(toDouble(a, v));
+    else if (a == "--seed") seed = static_cast<uint64_t>(toDouble(a, v));
+    else throw UsageError("unknown option '" + a + "' (--world --blur --depth-noise --features --poses --seed)");
+  }
+  if (world_file.empty()) throw UsageError("--world WORLD.yaml is required");
+  if (!(blur >= 0 && blur <= 5)) throw UsageError("--blur must be in [0, 5]");
+  if (!(noise >= 0 && noise <= 0.1)) throw UsageError("--depth-noise must be in [0, 0.1]");
+  if (features < 10 || features > 5000) throw UsageError("--features must be in [10, 5000]");
+  if (poses < 1 || poses > 10000) throw UsageError("--poses must be in [1, 10000]");
+  auto world = acslam::sim::openWorld(world_file);
+  const acslam::sim::RobotSpec* ground = nullptr;
+  for (const auto& r : world->spec.robots)
+    if (r.type == AgentType::Ground) ground = &r;
+  if (!ground) throw UsageError(world_file + ": no ground robot, whose camera is measured");
+  acslam::sim::CameraSpec spec = ground->camera;
+  const acslam::PinholeCamera cam = acslam::sim::pinholeCamera(spec);
+  acslam::OrbParams op;
+  op.features = features;
+  const acslam::OrbExtractor orb(op);
+  acslam::sim::Renderer renderer(*world->geometry);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> n01(0.0f, 1.0f);
+  std::vector<acslam::Point2D> free;
+  const acslam::GridMap& gt = world->ground_truth;
+  for (int y = 0; y < gt.height(); ++y)
+    for (int x = 0; x < gt.width(); ++x)
+      if (gt.at(x, y) == 0) free.push_back(gt.cellCenter(x, y));
+  if (free.empty()) throw UsageError(world_file + ": no reachable free floor");
+  auto frame = [&](const acslam::sim::CameraPose& p) {
+    acslam::sim::CameraFrame f;
+    renderer.render(spec, p, &f);
+    if (blur > 0) {
+      cv::Mat b;
+      cv::GaussianBlur(f.intensity, b, cv::Size(0, 0), blur, blur, cv::BORDER_REPLICATE);
+      f.intensity = b;
+    }
+    for (int v = 0; v < f.depth.rows; ++v)
+      for (int u = 0; u < f.depth.cols; ++u) {
+        float& z = f.depth.at<float>(v, u);
+        if (z > 0) z = std::max(1e-3f, z + static_cast<float>(noise) * z * z * n01(rng));
+      }
+    return orb.extract(f.intensity, f.depth, cam, 0.0);
+  };
+  struct Motion { double forward, yaw_deg; };
+  const Motion motions[] = {{0.1, 0}, {0.2, 0}, {0.0, 5}, {0.0, 10}, {0.0, 15}, {0.0, 20}, {0.0, 30}};
+  std::uniform_int_distribution<std::size_t> pick(0, free.size() - 1);
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI);
+  std::vector<acslam::sim::CameraPose> starts;
+  for (int tries = 0; static_cast<int>(starts.size()) < poses && tries < 100 * poses; ++tries) {
+    const acslam::Point2D c = free[pick(rng)];
+    const acslam::sim::CameraPose p{c.x, c.y, spec.mount_height, heading(rng), 0.0};
+    if (frame(p).validPoints() >= 50) starts.push_back(p);  // not facing a bare wall up close
+  }
+  std::cout << std::fixed << std::setprecision(1) << "world " << world->spec.name << ", " << starts.size()
+            << " poses, blur " << blur << " px, " << features << " ORB features, depth noise " << std::setprecision(4)
+            << noise << " z^2\n" << std::setprecision(1);
+  std::ostringstream js;
+  js << std::fixed << std::setprecision(2) << "{\"bench\": \"orb\", \"world\": \"" << world->spec.name
+     << "\", \"blur\": " << blur << ", \"features\": " << features << ", \"poses\": " << starts.size() << ", \"motions\": [";
+  bool first = true;
+  for (const Motion& m : motions) {
+    double valid = 0, matches = 0, correct = 0, inliers = 0;
+    for (const auto& p1 : starts) {
+      const double yaw2 = p1.yaw + m.yaw_deg * M_PI / 180.0;
+      const acslam::sim::CameraPose p2{p1.x + m.forward * std::cos(p1.yaw), p1.y + m.forward * std::sin(p1.yaw),
+                                       p1.z, yaw2, 0.0};
+      const acslam::RgbdFrame a = frame(p1), b = frame(p2);
+      const Eigen::Isometry3d truth = p1.toIsometry().inverse() * p2.toIsometry();
+      std::vector<Eigen::Vector3d> src, dst;
+      for (const auto& [ia, ib] : acslam::matchOrb(a.descriptors, b.descriptors, 0.8, 64)) {
+        if (!a.hasDepth(static_cast<std::size_t>(ia)) || !b.hasDepth(static_cast<std::size_t>(ib))) continue;
+        src.push_back(b.points[static_cast<std::size_t>(ib)]);
+        dst.push_back(a.points[static_cast<std::size_t>(ia)]);
+        correct += (truth * src.back() - dst.back()).norm() < 0.15;
+      }
+      acslam::RansacParams rp;
+      rp.min_inliers = 20;
+      inliers += acslam::estimateRigidRansac(src, dst, rp).inliers.size();
+      valid += a.validPoints();
+      matches += src.size();
+    }
+    const double n = std::max<std::size_t>(1, starts.size());
+    std::cout << "  forward " << std::setprecision(2) << m.forward << " m, turn " << std::setprecision(0) << m.yaw_deg
+              << " deg: " << std::setprecision(1) << valid / n << " keypoints with depth, " << matches / n
+              << " matches, " << correct / n << " correct (15 cm), " << inliers / n << " RANSAC inliers\n";
+    js << (first ? "" : ", ") << "{\"forward_m\": " << m.forward << ", \"turn_deg\": " << m.yaw_deg
+       << ", \"matches\": " << matches / n << ", \"correct\": " << correct / n << ", \"inliers\": " << inliers / n << "}";
+    first = false;
+  }
+  js << "]}";
+  std::cout << "BENCH " << js.str() << "\n";
+  return 0;
+}
+
 int cmdBenchSlam(const std::vector<std::string>& args) {
   std::string route_file;
   std::vector<std::string> rest;
@@ -628,6 +740,7 @@ int main(int argc, char** argv) {
     if (cmd == "oracle") return cmdOracle(args);
     if (cmd == "run") return cmdRun(args);
     if (cmd == "bench") return cmdBench(args);
+    if (cmd == "bench-orb") return cmdBenchOrb(args);
     if (cmd == "bench-slam") {
       acslam::makeDirectories("results/bench_slam");
       std::vector<std::string> a = args;
