@@ -29,7 +29,7 @@ namespace acslam {
 
 struct OmplPlanner::Impl {
   std::string planner = "rrtconnect";
-  double time_limit = 0.05, inflation = 0.2, start_search = 0.6, goal_search = 0.5;
+  double time_limit = 1.0, inflation = 0.2, start_search = 0.6, goal_search = 0.5;
   long max_iterations = 5000;
   bool allow_unknown = false, simplify = true;
   int occupied_from = 65;
