@@ -31,6 +31,7 @@
     <!-- the lockstep experiment's camera settings (experiment::configureCameras) -->
     <param name="camera_rate" value="5.0"/>
     <param name="depth_noise" value="0.0012"/>
+    <param name="blur_sigma" value="0.9"/>
     <param name="uav_camera_range" value="8.0"/>
     <param name="wait_for_agents" value="$(arg wait_for_agents)"/>
   </node>

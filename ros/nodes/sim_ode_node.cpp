@@ -4,8 +4,8 @@
 // 0 = as fast as possible; default 1), ~tf_rate (Hz, sim time, 50), ~odom_rate (50),
 // ~uav_pattern (true: UAVs fly a lawnmower over the world), ~uav_spacing (2.0 m), ~uav_speed (1.0 m/s),
 // ~camera_rate (Hz; 0 = the world file's), ~depth_noise (m at 1 m; < 0 = the world file's),
-// ~uav_camera_range (m; 0 = the world file's): the distributed launch sets the lockstep
-// experiment's values (5 Hz, 0.0012, 8 m).
+// ~blur_sigma (px; < 0 = the world file's), ~uav_camera_range (m; 0 = the world file's): the
+// distributed launch sets the lockstep experiment's values (5 Hz, 0.0012, 0.9 px, 8 m).
 // ~wait_for_agents (false): hold the clock at 0 until every agent's depth image has a subscriber
 // and every ground robot's cmd_vel a publisher (at most ~wait_timeout wall s, 60), so that a
 // distributed run starts when its nodes are up, as the lockstep run does.
@@ -77,12 +77,13 @@ int main(int argc, char** argv) {
   pnh.param("uav_pattern", uav_pattern, true);
   pnh.param("uav_spacing", spacing, 2.0);
   pnh.param("uav_speed", uav_speed, 1.0);
-  double camera_rate = 0.0, depth_noise = -1.0, uav_range = 0.0, wait_timeout = 60.0;
+  double camera_rate = 0.0, depth_noise = -1.0, blur_sigma = -1.0, uav_range = 0.0, wait_timeout = 60.0;
   bool wait_for_agents = false;
   pnh.param("wait_for_agents", wait_for_agents, false);
   pnh.param("wait_timeout", wait_timeout, 60.0);
   pnh.param("camera_rate", camera_rate, 0.0);
   pnh.param("depth_noise", depth_noise, -1.0);
+  pnh.param("blur_sigma", blur_sigma, -1.0);
   pnh.param("uav_camera_range", uav_range, 0.0);
   struct Check {
     const char* name;
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
                          Check{"tf_rate", tf_rate, tf_rate > 0, "> 0"}, Check{"odom_rate", odom_rate, odom_rate > 0, "> 0"},
                          Check{"uav_spacing", spacing, spacing > 0, "> 0"}, Check{"uav_speed", uav_speed, uav_speed > 0, "> 0"},
                          Check{"camera_rate", camera_rate, camera_rate >= 0 && camera_rate <= 100, "in [0, 100]"},
+                         Check{"blur_sigma", blur_sigma, blur_sigma <= 5, "<= 5 (< 0: the world file's)"},
                          Check{"uav_camera_range", uav_range, uav_range >= 0, ">= 0"},
                          Check{"wait_timeout", wait_timeout, wait_timeout > 0, "> 0"}}) {
     if (!c.ok) {
@@ -111,6 +113,7 @@ int main(int argc, char** argv) {
   for (auto& r : world->spec.robots) {
     if (camera_rate > 0) r.camera.rate_hz = camera_rate;
     if (depth_noise >= 0) r.camera.depth_noise = depth_noise;
+    if (blur_sigma >= 0) r.camera.blur_sigma = blur_sigma;
     if (uav_range > 0 && r.type == acslam::sim::AgentType::Uav) r.camera.max_range = uav_range;
   }
   acslam::sim::Simulator sim(*world, {0.01, static_cast<uint64_t>(seed)});
