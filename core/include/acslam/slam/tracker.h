@@ -48,7 +48,9 @@ struct TrackerParams {
   // optimised (keyframe poses, and so the map points attached to them, move).
   bool loop_closure = true;
   int loop_min_gap = 10;
-  double loop_radius = 1.5;
+  // 3 m (1.5 m before): on the house the wider search found the closures that cut the ground
+  // robots' ATE in exploration from 0.33 to 0.19 m (3 seeds; see the README)
+  double loop_radius = 3.0;
   double loop_max_angle_deg = 60.0;
   int loop_min_inliers = 20;
   int loop_candidates = 3;
