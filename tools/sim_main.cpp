@@ -466,7 +466,11 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
     else if (a == "--depth-noise") noise = toDouble(a, v);
     else if (a == "--features") features = static_cast<int>(toDouble(a, v));
     else if (a == "--poses") poses = static_cast<int>(toDouble(a, v));
-    else if (a == "--seed") seed = static_cast<uint64_t>(toDouble(a, v));
+    else if (a == "--seed") {
+      const double x = toDouble(a, v);
+      if (x < 0 || x != std::floor(x)) throw UsageError("--seed '" + v + "' must be a non-negative integer");
+      seed = static_cast<uint64_t>(x);
+    }
     else throw UsageError("unknown option '" + a + "' (--world --blur --depth-noise --features --poses --seed)");
   }
   if (world_file.empty()) throw UsageError("--world WORLD.yaml is required");
@@ -480,13 +484,14 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
     if (r.type == AgentType::Ground) ground = &r;
   if (!ground) throw UsageError(world_file + ": no ground robot, whose camera is measured");
   acslam::sim::CameraSpec spec = ground->camera;
+  spec.blur_sigma = blur;
+  spec.depth_noise = noise;
   const acslam::PinholeCamera cam = acslam::sim::pinholeCamera(spec);
   acslam::OrbParams op;
   op.features = features;
   const acslam::OrbExtractor orb(op);
   acslam::sim::Renderer renderer(*world->geometry);
   std::mt19937_64 rng(seed);
-  std::normal_distribution<float> n01(0.0f, 1.0f);
   std::vector<acslam::Point2D> free;
   const acslam::GridMap& gt = world->ground_truth;
   for (int y = 0; y < gt.height(); ++y)
@@ -496,16 +501,8 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
   auto frame = [&](const acslam::sim::CameraPose& p) {
     acslam::sim::CameraFrame f;
     renderer.render(spec, p, &f);
-    if (blur > 0) {
-      cv::Mat b;
-      cv::GaussianBlur(f.intensity, b, cv::Size(0, 0), blur, blur, cv::BORDER_REPLICATE);
-      f.intensity = b;
-    }
-    for (int v = 0; v < f.depth.rows; ++v)
-      for (int u = 0; u < f.depth.cols; ++u) {
-        float& z = f.depth.at<float>(v, u);
-        if (z > 0) z = std::max(1e-3f, z + static_cast<float>(noise) * z * z * n01(rng));
-      }
+    acslam::sim::applyBlur(spec, &f);
+    acslam::sim::applyDepthNoise(spec, rng, &f);
     return orb.extract(f.intensity, f.depth, cam, 0.0);
   };
   struct Motion { double forward, yaw_deg; };

@@ -131,6 +131,24 @@ CameraPose Simulator::cameraPose(std::size_t i) const {
   return c;
 }
 
+void applyBlur(const CameraSpec& spec, CameraFrame* frame) {
+  if (spec.blur_sigma <= 0.0) return;
+  cv::Mat blurred;  // a new buffer: the caller may still hold the previous frame's
+  cv::GaussianBlur(frame->intensity, blurred, cv::Size(0, 0), spec.blur_sigma, spec.blur_sigma, cv::BORDER_REPLICATE);
+  frame->intensity = blurred;
+}
+
+void applyDepthNoise(const CameraSpec& spec, std::mt19937_64& rng, CameraFrame* frame) {
+  if (spec.depth_noise <= 0.0) return;
+  std::normal_distribution<float> n01(0.0f, 1.0f);
+  const float k = static_cast<float>(spec.depth_noise);
+  for (int v = 0; v < frame->depth.rows; ++v) {
+    float* d = frame->depth.ptr<float>(v);
+    for (int u = 0; u < frame->depth.cols; ++u)
+      if (d[u] > 0.0f) d[u] = std::max(1e-3f, d[u] + k * d[u] * d[u] * n01(rng));
+  }
+}
+
 void Simulator::renderCamera(std::size_t i, CameraFrame* out) {
   const auto t0 = std::chrono::steady_clock::now();
   const CameraSpec& spec = robots_.at(i).camera;
@@ -141,21 +159,9 @@ void Simulator::renderCamera(std::size_t i, CameraFrame* out) {
     out->depth.setTo(0.0f);
   } else {
     renderer_.render(spec, cameraPose(i), out);
-    if (spec.blur_sigma > 0.0) {
-      cv::Mat blurred;  // a new buffer: the caller may still hold the previous frame's
-      cv::GaussianBlur(out->intensity, blurred, cv::Size(0, 0), spec.blur_sigma, spec.blur_sigma, cv::BORDER_REPLICATE);
-      out->intensity = blurred;
-    }
+    applyBlur(spec, out);
   }
-  if (spec.depth_noise > 0.0) {
-    std::normal_distribution<float> n01(0.0f, 1.0f);
-    const float k = static_cast<float>(spec.depth_noise);
-    for (int v = 0; v < out->depth.rows; ++v) {
-      float* d = out->depth.ptr<float>(v);
-      for (int u = 0; u < out->depth.cols; ++u)
-        if (d[u] > 0.0f) d[u] = std::max(1e-3f, d[u] + k * d[u] * d[u] * n01(rng_[i]));
-    }
-  }
+  applyDepthNoise(spec, rng_[i], out);
   camera_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out->stamp = time_;
   ++frames_;

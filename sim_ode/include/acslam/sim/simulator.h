@@ -27,6 +27,11 @@ struct TrajectoryPoint {
   double x = 0, y = 0, yaw = 0;
 };
 
+// The camera model on top of the geometric render, as renderCamera applies it: the optical blur
+// (spec.blur_sigma, intensity only) and the depth noise (spec.depth_noise, sigma = k z^2).
+void applyBlur(const CameraSpec& spec, CameraFrame* frame);
+void applyDepthNoise(const CameraSpec& spec, std::mt19937_64& rng, CameraFrame* frame);
+
 class Simulator {
  public:
   using CameraCallback = std::function<void(std::size_t agent, const CameraFrame&)>;
