@@ -96,6 +96,17 @@ add_library(acslam_sim
   sim_ode/src/world.cpp
   sim_ode/src/world_generator.cpp)
 target_compile_options(acslam_sim PRIVATE ${ACSLAM_WARNINGS})
+# The renderer floors two texture coordinates per pixel: with SSE4.1 (every x86-64 CPU since
+# 2008) that is one roundsd instead of a convert-compare-subtract; the images are identical.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -msse4.1)
+  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"sse4.1\") ? 0 : 1; }" ACSLAM_HAVE_SSE41)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(ACSLAM_HAVE_SSE41)
+    set_source_files_properties(sim_ode/src/renderer.cpp PROPERTIES COMPILE_OPTIONS -msse4.1)
+  endif()
+endif()
 target_link_libraries(acslam_sim acslam_core ${ODE_LIBRARIES} ${OpenCV_LIBS})
 
 add_executable(acslam_sim_cli tools/sim_main.cpp)

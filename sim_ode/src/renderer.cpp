@@ -14,8 +14,12 @@ constexpr double kTexel = 0.06;  // m, side of a texture square
 constexpr double kInvTexel = 1.0 / kTexel;
 
 inline int fastFloor(double x) {
+#ifdef __SSE4_1__
+  return static_cast<int>(std::floor(x));  // roundsd
+#else
   const int i = static_cast<int>(x);
   return i - (x < i);
+#endif
 }
 
 inline uint32_t hash3(int32_t a, int32_t b, uint32_t c) {
@@ -123,47 +127,74 @@ Eigen::Isometry3d CameraPose::toIsometry() const {
 
 
 namespace {
-// The procedural texture, inlined in the hot loops; a one-entry cache per call site skips
-// the hash when consecutive pixels fall in the same texel (the usual case up close).
 
-
-inline uint8_t textureAt(double u, double v, double density, uint32_t surface, uint8_t base, Renderer::TexelCache* cache) {
+inline uint8_t textureAt(double u, double v, double density, uint32_t surface, uint8_t base) {
   if (density <= 0.0) return base;
   const int32_t i = fastFloor(u * kInvTexel), j = fastFloor(v * kInvTexel);
-  if (cache && cache->i == i && cache->j == j && cache->surface == surface) return cache->value;
   const uint32_t h = hash3(i, j, surface);
-  const uint8_t value = (h & 0xffffu) >= static_cast<uint32_t>(density * 65536.0)
-                            ? base
-                            : static_cast<uint8_t>(20 + (((h >> 16) * 215u) >> 16));  // 20..234, no division
-  if (cache) *cache = {i, j, surface, value};
-  return value;
+  return (h & 0xffffu) >= static_cast<uint32_t>(density * 65536.0)
+             ? base
+             : static_cast<uint8_t>(20 + (((h >> 16) * 215u) >> 16));  // 20..234, no division
 }
+
+// Tables larger than this are not built (a huge world): their surfaces are hashed per pixel.
+constexpr double kMaxTableTexels = 16e6;
 
 }  // namespace
 
 uint8_t Renderer::texture(double u, double v, double density, uint32_t surface, uint8_t base) {
-  return textureAt(u, v, density, surface, base, nullptr);
+  return textureAt(u, v, density, surface, base);
+}
+
+inline uint8_t Renderer::TexTable::at(double u, double v) const {
+  const int i = fastFloor(u * kInvTexel) - i0, j = fastFloor(v * kInvTexel) - j0;
+  if (static_cast<unsigned>(i) < static_cast<unsigned>(nx) && static_cast<unsigned>(j) < static_cast<unsigned>(ny))
+    return texels[static_cast<std::size_t>(j) * nx + i];
+  return textureAt(u, v, density, surface, base);
+}
+
+Renderer::TexTable Renderer::makeTable(double u0, double u1, double v0, double v1, double density, uint32_t surface,
+                                       uint8_t base) {
+  TexTable t;
+  t.density = density;
+  t.surface = surface;
+  t.base = base;
+  const double nx = std::floor(u1 * kInvTexel) - std::floor(u0 * kInvTexel) + 1;
+  const double ny = std::floor(v1 * kInvTexel) - std::floor(v0 * kInvTexel) + 1;
+  if (!(nx > 0 && ny > 0 && nx * ny <= kMaxTableTexels)) return t;  // empty: every lookup hashes
+  t.i0 = fastFloor(u0 * kInvTexel);
+  t.j0 = fastFloor(v0 * kInvTexel);
+  t.nx = static_cast<int>(nx);
+  t.ny = static_cast<int>(ny);
+  t.texels.resize(static_cast<std::size_t>(t.nx) * t.ny);
+  // the centre of texel (i, j) floors back to (i, j): the table holds exactly textureAt's values
+  for (int j = 0; j < t.ny; ++j)
+    for (int i = 0; i < t.nx; ++i)
+      t.texels[static_cast<std::size_t>(j) * t.nx + i] =
+          textureAt((t.i0 + i + 0.5) * kTexel, (t.j0 + j + 0.5) * kTexel, density, surface, base);
+  return t;
 }
 
 Renderer::Renderer(const WorldGeometry& geometry) : g_(geometry), box_stamp_(geometry.boxes().size(), 0) {
-  // The floor's texels over the raster, precomputed: the floor fills much of every image.
   const Bounds b = g_.bounds();
-  floor_i0_ = fastFloor(b.min_x * kInvTexel);
-  floor_j0_ = fastFloor(b.min_y * kInvTexel);
-  floor_nx_ = fastFloor(b.max_x * kInvTexel) - floor_i0_ + 1;
-  floor_ny_ = fastFloor(b.max_y * kInvTexel) - floor_j0_ + 1;
-  floor_tex_.resize(static_cast<std::size_t>(floor_nx_) * floor_ny_);
-  for (int j = 0; j < floor_ny_; ++j)
-    for (int i = 0; i < floor_nx_; ++i)
-      floor_tex_[static_cast<std::size_t>(j) * floor_nx_ + i] =
-          textureAt((floor_i0_ + i + 0.5) * kTexel, (floor_j0_ + j + 0.5) * kTexel, g_.floorTexture(), 5u, 105, nullptr);
+  const double H = g_.wallHeight();
+  floor_tex_ = makeTable(b.min_x, b.max_x, b.min_y, b.max_y, g_.floorTexture(), 5u, 105);
+  wall_top_tex_ = makeTable(b.min_x, b.max_x, b.min_y, b.max_y, g_.wallTexture(), 3u, 175);
+  wall_side_tex_[0] = makeTable(b.min_y, b.max_y, 0.0, H, g_.wallTexture(), 1u, 150);
+  wall_side_tex_[1] = makeTable(b.min_x, b.max_x, 0.0, H, g_.wallTexture(), 2u, 125);
+  box_tex_.reserve(4 * g_.boxes().size());
+  for (std::size_t k = 0; k < g_.boxes().size(); ++k) {
+    const Box& bx = g_.boxes()[k];
+    const double hx = 0.5 * bx.size[0], hy = 0.5 * bx.size[1];
+    const uint32_t sid = 16u + static_cast<uint32_t>(k) * 4u;
+    box_tex_.push_back(makeTable(-hy, hy, bx.zmin(), bx.zmax(), bx.texture, sid + 0u, 145));  // x-normal sides
+    box_tex_.push_back(makeTable(-hx, hx, bx.zmin(), bx.zmax(), bx.texture, sid + 1u, 120));  // y-normal sides
+    box_tex_.push_back(makeTable(-hx, hx, -hy, hy, bx.texture, sid + 2u, 170));               // top
+    box_tex_.push_back(makeTable(-hx, hx, -hy, hy, bx.texture, sid + 3u, 90));                // bottom
+  }
 }
 
-inline uint8_t Renderer::floorShade(double x, double y) const {
-  const int i = fastFloor(x * kInvTexel) - floor_i0_, j = fastFloor(y * kInvTexel) - floor_j0_;
-  if (i >= 0 && j >= 0 && i < floor_nx_ && j < floor_ny_) return floor_tex_[static_cast<std::size_t>(j) * floor_nx_ + i];
-  return textureAt(x, y, g_.floorTexture(), 5u, 105, nullptr);
-}
+inline uint8_t Renderer::floorShade(double x, double y) const { return floor_tex_.at(x, y); }
 
 bool Renderer::boxSlab2D(uint32_t id, double px, double py, double dx, double dy, double* t0, double* t1,
                          int* face) const {
@@ -229,42 +260,33 @@ void Renderer::collectIntervals(double px, double py, double dx, double dy, doub
     const double x = px + dx * iv.s_in, y = py + dy * iv.s_in;
     if (iv.kind == 0) {
       iv.tex_u = iv.face == 0 ? y : x;
-      iv.density = g_.wallTexture();
-      iv.surface = 1u + static_cast<uint32_t>(iv.face);
-      iv.base = iv.face == 0 ? 150 : 125;
+      iv.tex = &wall_side_tex_[iv.face];
     } else {
       const Box& b = g_.boxes()[iv.box];
       const double c = g_.boxCos(iv.box), s = g_.boxSin(iv.box);
       const double rx = x - b.center[0], ry = y - b.center[1];
       iv.tex_u = iv.face == 0 ? -s * rx + c * ry : c * rx + s * ry;
-      iv.density = b.texture;
-      iv.surface = 16u + iv.box * 4u + static_cast<uint32_t>(iv.face);
-      iv.base = iv.face == 0 ? 145 : 120;
+      iv.tex = &boxTable(iv.box, iv.face);
     }
   }
 }
 
 inline uint8_t Renderer::shadeSide(const Interval& iv, double x, double y, double z) const {
-  if (iv.kind == 0) {
-    return textureAt(iv.face == 0 ? y : x, z, g_.wallTexture(), 1u + static_cast<uint32_t>(iv.face),
-                     iv.face == 0 ? 150 : 125, cache());
-  }
+  if (iv.kind == 0) return wall_side_tex_[iv.face].at(iv.face == 0 ? y : x, z);
   const Box& b = g_.boxes()[iv.box];
   const double c = g_.boxCos(iv.box), s = g_.boxSin(iv.box);
   const double rx = x - b.center[0], ry = y - b.center[1];
   const double lx = c * rx + s * ry, ly = -s * rx + c * ry;
-  return textureAt(iv.face == 0 ? ly : lx, z, b.texture, 16u + iv.box * 4u + static_cast<uint32_t>(iv.face),
-                   iv.face == 0 ? 145 : 120, cache());
+  return boxTable(iv.box, iv.face).at(iv.face == 0 ? ly : lx, z);
 }
 
 inline uint8_t Renderer::shadeHorizontal(int kind, uint32_t box, double x, double y, bool top) const {
-  if (kind == 0) return textureAt(x, y, g_.wallTexture(), 3u, 175, cache());
+  if (kind == 0) return wall_top_tex_.at(x, y);
   if (kind == 2) return floorShade(x, y);
   const Box& b = g_.boxes()[box];
   const double c = g_.boxCos(box), s = g_.boxSin(box);
   const double rx = x - b.center[0], ry = y - b.center[1];
-  return textureAt(c * rx + s * ry, -s * rx + c * ry, b.texture, 16u + box * 4u + (top ? 2u : 3u), top ? 170 : 90,
-                   cache());
+  return boxTable(box, top ? 2 : 3).at(c * rx + s * ry, -s * rx + c * ry);
 }
 
 void Renderer::render(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
@@ -314,6 +336,8 @@ const Renderer::OverheadLayout& Renderer::overheadLayout(const CameraSpec& spec,
   for (const auto& t : tmp) ++L.bin_begin[static_cast<std::size_t>(t.first) + 1];
   for (int b = 0; b < kOverheadBins; ++b) L.bin_begin[b + 1] += L.bin_begin[b];
   for (const auto& t : tmp) L.pixels.push_back(t.second);
+  L.raster.resize(L.pixels.size());
+  for (const OverheadPixel& p : L.pixels) L.raster[static_cast<std::size_t>(p.index)] = p;
   L.bin_angle.resize(kOverheadBins);
   for (int b = 0; b < kOverheadBins; ++b) L.bin_angle[b] = static_cast<float>(-M_PI + (b + 0.5) * 2 * M_PI / kOverheadBins);
   overhead_ = std::move(L);
@@ -332,6 +356,15 @@ bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, Ca
   const double res = g_.resolution();
   const double cyaw = std::cos(pose.yaw), syaw = std::sin(pose.yaw);
   const float min_r = static_cast<float>(spec.min_range), max_r = static_cast<float>(spec.max_range);
+  // Pass 1, in raster order: every pixel sees the floor. Pass 2 (the bins) only overwrites
+  // the pixels whose rays meet a solid first.
+  for (const OverheadPixel& p : L.raster) {
+    const double t = cz * p.inv_dz, rh = cz * p.rho;
+    const double dx = cyaw * p.cos_a - syaw * p.sin_a, dy = syaw * p.cos_a + cyaw * p.sin_a;
+    const float tf = static_cast<float>(t);
+    depth[p.index] = (tf >= min_r && tf <= max_r) ? tf : 0.0f;
+    shade[p.index] = floorShade(pose.x + rh * dx, pose.y + rh * dy);
+  }
   for (int b = 0; b < kOverheadBins; ++b) {
     uint32_t i = L.bin_begin[static_cast<std::size_t>(b)];
     const uint32_t end = L.bin_begin[static_cast<std::size_t>(b) + 1];
@@ -344,6 +377,10 @@ bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, Ca
     auto assign = [&](double r_b, double r_e, double H, int32_t src, int face) {
       const double drop = cz - H;
       const double g = r_e / drop;
+      if (src == WorldGeometry::kTopFloor) {  // pass 1 drew these
+        while (i < end && L.pixels[i].rho <= g) ++i;
+        return;
+      }
       while (i < end && L.pixels[i].rho <= g) {
         const OverheadPixel& p = L.pixels[i];
         const double t_top = drop * p.inv_dz, t_side = r_b * p.k;
@@ -403,61 +440,108 @@ void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, Camer
   const double fxw = std::cos(pose.yaw), fyw = std::sin(pose.yaw);  // forward
   const double rxw = std::sin(pose.yaw), ryw = -std::cos(pose.yaw);  // right
   const double cz = pose.z;
-  std::vector<double> yv(static_cast<std::size_t>(H)), cz_over_yv(static_cast<std::size_t>(H));
+  auto toDepth = [&](double depth) {
+    return (depth >= spec.min_range && depth <= spec.max_range) ? static_cast<float>(depth) : 0.0f;
+  };
+  LevelScratch& L = level_;
+  L.yv.resize(static_cast<std::size_t>(H));
+  L.cz_over_yv.resize(static_cast<std::size_t>(H));
+  L.claim.assign(static_cast<std::size_t>(H), 0u);
   for (int v = 0; v < H; ++v) {
-    yv[static_cast<std::size_t>(v)] = (v - ccy) / fy;
-    cz_over_yv[static_cast<std::size_t>(v)] = yv[static_cast<std::size_t>(v)] > 0 ? cz / yv[static_cast<std::size_t>(v)] : kInf;
+    L.yv[static_cast<std::size_t>(v)] = (v - ccy) / fy;
+    L.cz_over_yv[static_cast<std::size_t>(v)] = L.yv[static_cast<std::size_t>(v)] > 0 ? cz / L.yv[static_cast<std::size_t>(v)] : kInf;
   }
-  float* depth0 = out->depth.ptr<float>(0);
-  uint8_t* shade0 = out->intensity.ptr<uint8_t>(0);
+  L.ex.resize(static_cast<std::size_t>(W));
+  L.ey.resize(static_cast<std::size_t>(W));
+  L.hn.resize(static_cast<std::size_t>(W));
+  L.inv_hn.resize(static_cast<std::size_t>(W));
   for (int u = 0; u < W; ++u) {
     const double xu = (u - ccx) / fx;
     const double hx = fxw + xu * rxw, hy = fyw + xu * ryw;
     const double hn = std::sqrt(hx * hx + hy * hy), inv_hn = 1.0 / hn;
-    const double ex = hx * inv_hn, ey = hy * inv_hn;
+    L.ex[static_cast<std::size_t>(u)] = hx * inv_hn;
+    L.ey[static_cast<std::size_t>(u)] = hy * inv_hn;
+    L.hn[static_cast<std::size_t>(u)] = hn;
+    L.inv_hn[static_cast<std::size_t>(u)] = inv_hn;
+  }
+  float* depth0 = out->depth.ptr<float>(0);
+  uint8_t* shade0 = out->intensity.ptr<uint8_t>(0);
+  // Pass 1, row by row: the floor where a row's ray meets it within range, else a bright,
+  // plain background with no depth. Pass 2 paints the solids over it.
+  for (int v = 0; v < H; ++v) {
+    float* drow = depth0 + static_cast<std::ptrdiff_t>(v) * W;
+    uint8_t* srow = shade0 + static_cast<std::ptrdiff_t>(v) * W;
+    const double czy = L.cz_over_yv[static_cast<std::size_t>(v)];
+    if (!(czy < kInf)) {
+      std::fill(drow, drow + W, 0.0f);
+      std::fill(srow, srow + W, uint8_t{200});
+      continue;
+    }
+    for (int u = 0; u < W; ++u) {
+      const double hn = L.hn[static_cast<std::size_t>(u)];
+      const double s_floor = czy * hn;
+      if (s_floor <= spec.max_range * hn) {
+        drow[u] = toDepth(s_floor * L.inv_hn[static_cast<std::size_t>(u)]);
+        srow[u] = floorShade(pose.x + L.ex[static_cast<std::size_t>(u)] * s_floor,
+                             pose.y + L.ey[static_cast<std::size_t>(u)] * s_floor);
+      } else {
+        drow[u] = 0.0f;
+        srow[u] = 200;
+      }
+    }
+  }
+  // Pass 2, column by column: the solids in the column's vertical plane, nearest first; each
+  // row takes the first one its ray hits before the floor (a row already taken is skipped).
+  for (int u = 0; u < W; ++u) {
+    const double ex = L.ex[static_cast<std::size_t>(u)], ey = L.ey[static_cast<std::size_t>(u)];
+    const double hn = L.hn[static_cast<std::size_t>(u)], inv_hn = L.inv_hn[static_cast<std::size_t>(u)];
     const double s_max = spec.max_range * hn;
-    const double m_top = -yv.front() / hn, m_bottom = -yv.back() / hn;
-    collectIntervals(pose.x, pose.y, ex, ey, s_max, cz, m_top, m_bottom);
-    for (int v = 0; v < H; ++v) {
-      const double m = -yv[static_cast<std::size_t>(v)] * inv_hn;
-      const double s_floor = cz_over_yv[static_cast<std::size_t>(v)] * hn;  // where the ray meets the floor
-      double s_hit = kInf;
-      uint8_t shade = 200;  // nothing within range: a bright, plain background
-      bool found = false;
-      for (const Interval& iv : intervals_) {
-        if (s_floor <= iv.s_in) break;
+    collectIntervals(pose.x, pose.y, ex, ey, s_max, cz, -L.yv.front() / hn, -L.yv.back() / hn);
+    const uint32_t stamp = static_cast<uint32_t>(u) + 1u;
+    int taken = 0;
+    for (const Interval& iv : intervals_) {
+      // Rows whose ray can be inside [zlo, zhi] somewhere in [s_in, s_out] (one row of margin
+      // each way; the exact test below decides).
+      int v0 = 0, v1 = H - 1;
+      if (iv.s_in > 1e-9) {
+        const double s_out = std::max(iv.s_out, iv.s_in);
+        const double m_lo = std::min((iv.zlo - cz) / iv.s_in, (iv.zlo - cz) / s_out);
+        const double m_hi = std::max((iv.zhi - cz) / iv.s_in, (iv.zhi - cz) / s_out);
+        const double va = ccy - fy * m_hi * hn, vb = ccy - fy * m_lo * hn;
+        if (!(vb >= -1.0) || !(va <= H)) continue;
+        v0 = std::max(0, static_cast<int>(std::floor(va)) - 1);
+        v1 = std::min(H - 1, static_cast<int>(std::ceil(vb)) + 1);
+      }
+      for (int v = v0; v <= v1; ++v) {
+        if (L.claim[static_cast<std::size_t>(v)] == stamp) continue;
+        const double m = -L.yv[static_cast<std::size_t>(v)] * inv_hn;
+        const double s_floor = L.cz_over_yv[static_cast<std::size_t>(v)] * hn;  // where the ray meets the floor
+        if (s_floor <= iv.s_in) continue;
         const double z_in = cz + m * iv.s_in;
+        double s_hit;
+        uint8_t shade;
         if (z_in >= iv.zlo && z_in <= iv.zhi) {
           s_hit = iv.s_in;
-          shade = textureAt(iv.tex_u, z_in, iv.density, iv.surface, iv.base, cache());
-          found = true;
-          break;
-        }
-        if (z_in > iv.zhi && m < 0) {
+          shade = iv.tex->at(iv.tex_u, z_in);
+        } else if (z_in > iv.zhi && m < 0) {
           const double st = (iv.zhi - cz) / m;  // rare: only rays that cross a box top
-          if (st <= iv.s_out) {
-            s_hit = st;
-            shade = shadeHorizontal(iv.kind, iv.box, pose.x + ex * st, pose.y + ey * st, true);
-            found = true;
-            break;
-          }
+          if (st > iv.s_out) continue;
+          s_hit = st;
+          shade = shadeHorizontal(iv.kind, iv.box, pose.x + ex * st, pose.y + ey * st, true);
         } else if (z_in < iv.zlo && m > 0) {
           const double sb = (iv.zlo - cz) / m;
-          if (sb <= iv.s_out) {
-            s_hit = sb;
-            shade = shadeHorizontal(iv.kind, iv.box, pose.x + ex * sb, pose.y + ey * sb, false);
-            found = true;
-            break;
-          }
+          if (sb > iv.s_out) continue;
+          s_hit = sb;
+          shade = shadeHorizontal(iv.kind, iv.box, pose.x + ex * sb, pose.y + ey * sb, false);
+        } else {
+          continue;
         }
+        L.claim[static_cast<std::size_t>(v)] = stamp;
+        ++taken;
+        depth0[v * W + u] = toDepth(s_hit * inv_hn);
+        shade0[v * W + u] = shade;
       }
-      if (!found && s_floor <= s_max) {
-        s_hit = s_floor;
-        shade = shadeHorizontal(2, 0, pose.x + ex * s_floor, pose.y + ey * s_floor, true);
-      }
-      const double depth = s_hit * inv_hn;
-      depth0[v * W + u] = (depth >= spec.min_range && depth <= spec.max_range) ? static_cast<float>(depth) : 0.0f;
-      shade0[v * W + u] = shade;
+      if (taken == H) break;
     }
   }
 }

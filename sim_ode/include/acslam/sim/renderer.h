@@ -53,17 +53,20 @@ class Renderer {
   // The texture value of a surface point (exposed for tests).
   static uint8_t texture(double u, double v, double density, uint32_t surface, uint8_t base);
 
- public:
-  // One-entry cache of the last texel shaded (consecutive pixels often share it).
-  struct TexelCache {
-    int32_t i = INT32_MIN, j = 0;
-    uint32_t surface = 0;
-    uint8_t value = 0;
-  };
-
  private:
-  TexelCache* cache() const { return &texel_cache_; }
-  mutable TexelCache texel_cache_;
+  // A surface's texture precomputed per texel over the surface's extent (the hash is the
+  // hot spot otherwise); points outside the table are hashed as before, so a lookup always
+  // returns exactly Renderer::texture's value.
+  struct TexTable {
+    int i0 = 0, j0 = 0, nx = 0, ny = 0;
+    double density = 0;
+    uint32_t surface = 0;
+    uint8_t base = 0;
+    std::vector<uint8_t> texels;
+    uint8_t at(double u, double v) const;
+  };
+  static TexTable makeTable(double u0, double u1, double v0, double v1, double density, uint32_t surface, uint8_t base);
+  const TexTable& boxTable(uint32_t box, int which) const { return box_tex_[4 * static_cast<std::size_t>(box) + which]; }
   struct Interval {
     double s_in, s_out;   // horizontal distances along the column plane
     double zlo, zhi;
@@ -71,9 +74,8 @@ class Renderer {
     int face;             // entry face: 0 = x-normal, 1 = y-normal (map); box local axis (box)
     uint32_t box;
     // texture of the entry face at the entry point, the same for every row of the column
-    double tex_u = 0, density = 0;
-    uint32_t surface = 0;
-    uint8_t base = 0;
+    double tex_u = 0;
+    const TexTable* tex = nullptr;
   };
   void collectIntervals(double px, double py, double dx, double dy, double s_max, double cz, double m_top,
                         double m_bottom);
@@ -94,6 +96,7 @@ class Renderer {
     double fx = 0, pitch = 0;
     std::vector<uint32_t> bin_begin;    // pixels of bin b: [bin_begin[b], bin_begin[b + 1])
     std::vector<OverheadPixel> pixels;  // sorted by (bin, rho)
+    std::vector<OverheadPixel> raster;  // the same, in raster order
     std::vector<float> bin_angle;
     bool valid = false;
   };
@@ -103,9 +106,11 @@ class Renderer {
   uint8_t shadeSide(const Interval& iv, double x, double y, double z) const;
   uint8_t shadeHorizontal(int kind, uint32_t box, double x, double y, bool top) const;
 
+  // floor, wall tops, the map columns' x- and y-facing sides, and per box its two side
+  // axes, top and bottom (box_tex_[4 * box + 0..3])
+  TexTable floor_tex_, wall_top_tex_, wall_side_tex_[2];
   uint8_t floorShade(double x, double y) const;
-  std::vector<uint8_t> floor_tex_;
-  int floor_i0_ = 0, floor_j0_ = 0, floor_nx_ = 0, floor_ny_ = 0;
+  std::vector<TexTable> box_tex_;
   const WorldGeometry& g_;
   // Each box is tested once per ray: a ray gets a new stamp, a box remembers the last one.
   void newRay() {
@@ -122,6 +127,12 @@ class Renderer {
   std::vector<uint32_t> box_stamp_;
   uint32_t stamp_ = 0;
   std::vector<Interval> intervals_;
+  // renderLevel's per-row and per-column constants and the rows taken in the current column
+  struct LevelScratch {
+    std::vector<double> yv, cz_over_yv, ex, ey, hn, inv_hn;
+    std::vector<uint32_t> claim;
+  };
+  LevelScratch level_;
 };
 
 }  // namespace sim
