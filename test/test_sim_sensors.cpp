@@ -1,6 +1,7 @@
 // sim_ode sensors: depth of a wall at a known distance, a box corner where the pinhole model
 // puts it, the down-looking UAV camera, the laser, and ORB keypoints on textured and plain walls.
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -152,4 +153,60 @@ TEST(Camera, BlurSigmaBlursIntensityOnly) {
   EXPECT_EQ(cv::norm(fb.depth, fa.depth, cv::NORM_INF), 0.0);
   const std::string e = worldError(room + "robots: [{name: r, pose: [1.5, 2.5, 0.0], camera: {blur_sigma: 6}}]\n");
   EXPECT_NE(e.find("robots[0].camera.blur_sigma' = '6' is out of range [0, 5]"), std::string::npos) << e;
+}
+
+// The fast paths of Renderer::render (one 2D ray per column for level cameras, azimuth bins
+// for the overhead camera, both drawing the floor in a first pass and the texture from
+// per-surface tables) against the per-pixel ray marcher, on the shipped worlds from random
+// free poses.
+TEST(Camera, FastRenderersAgreeWithThePerPixelRayMarcher) {
+  for (const std::string name : {"house", "warehouse"}) {
+    const auto w = openWorld(sourceDir() + "/worlds/" + name + ".yaml");
+    Renderer r(*w->geometry);
+    std::vector<Point2D> free;
+    const GridMap& gt = w->ground_truth;
+    for (int y = 0; y < gt.height(); y += 3)
+      for (int x = 0; x < gt.width(); x += 3)
+        if (gt.at(x, y) == 0) free.push_back(gt.cellCenter(x, y));
+    ASSERT_GT(free.size(), 1000u);
+    for (const bool overhead : {false, true}) {
+      CameraSpec spec;
+      if (overhead) {
+        spec.pitch_deg = -90.0;
+        spec.max_range = 8.0;  // the experiment's UAV range
+      }
+      // above the tallest solid (the overhead path's condition), the floor well inside the range
+      const double altitude = w->geometry->maxHeight() + 1.5;
+      long depth_exact = 0, depth_5cm = 0, shade_same = 0, total = 0;
+      for (int k = 0; k < 20; ++k) {
+        const Point2D& q = free[(static_cast<std::size_t>(k) * 7919u) % free.size()];
+        const CameraPose pose{q.x, q.y, overhead ? altitude : 0.3, -3.0 + 0.3 * k, overhead ? -M_PI / 2 : 0.0};
+        CameraFrame fast, ref;
+        r.render(spec, pose, &fast);
+        r.renderReference(spec, pose, &ref);
+        for (int i = 0; i < spec.width * spec.height; ++i) {
+          const float d = std::fabs(fast.depth.ptr<float>()[i] - ref.depth.ptr<float>()[i]);
+          depth_exact += d <= 1e-4f;
+          depth_5cm += d <= 0.05f;
+          shade_same += fast.intensity.data[i] == ref.intensity.data[i];
+          ++total;
+        }
+      }
+      const double exact = double(depth_exact) / total, near = double(depth_5cm) / total, same = double(shade_same) / total;
+      SCOPED_TRACE(name + (overhead ? " overhead" : " level"));
+      std::printf("%s %s: depth within 0.1 mm %.4f, within 5 cm %.4f, same intensity %.4f\n", name.c_str(),
+                  overhead ? "overhead" : "level", exact, near, same);
+      if (!overhead) {
+        // a column's plane holds every ray of the column: the same hits, edges aside
+        EXPECT_GT(exact, 0.995);
+        EXPECT_GT(same, 0.99);
+      } else {
+        // the bins march each pixel's ray along the bin's azimuth (1.5 deg wide): a side face
+        // gets the bin's entry distance, off by a few mm to cm, and occlusion edges move
+        // (measured: house 0.971 / 0.944, warehouse 0.958 / 0.901)
+        EXPECT_GT(near, 0.94);
+        EXPECT_GT(same, 0.88);
+      }
+    }
+  }
 }

@@ -47,6 +47,11 @@ class Renderer {
   explicit Renderer(const WorldGeometry& geometry);
 
   void render(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
+  // The same image by marching every pixel's ray on its own (slow; the fast paths of render
+  // are tested against it).
+  void renderReference(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
+    renderGeneric(spec, pose, out);
+  }
   // 2D scan at height z from (x, y), beams spread over fov centred on yaw.
   void scan(const LaserSpec& spec, double x, double y, double z, double yaw, LaserScanData* out);
 
