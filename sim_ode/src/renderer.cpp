@@ -509,8 +509,9 @@ void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, Camer
         const double m_hi = std::max((iv.zhi - cz) / iv.s_in, (iv.zhi - cz) / s_out);
         const double va = ccy - fy * m_hi * hn, vb = ccy - fy * m_lo * hn;
         if (!(vb >= -1.0) || !(va <= H)) continue;
-        v0 = std::max(0, static_cast<int>(std::floor(va)) - 1);
-        v1 = std::min(H - 1, static_cast<int>(std::ceil(vb)) + 1);
+        // clamped before the conversion: a solid met at a tiny s_in gives huge row bounds
+        v0 = static_cast<int>(std::floor(std::max(va, 1.0))) - 1;
+        v1 = static_cast<int>(std::ceil(std::min(vb, H - 2.0))) + 1;
       }
       for (int v = v0; v <= v1; ++v) {
         if (L.claim[static_cast<std::size_t>(v)] == stamp) continue;
