@@ -176,6 +176,39 @@ TEST(Determinism, SameSeedSameTrajectoriesAndImages) {
   EXPECT_GT(std::hypot(a.back().x - a.front().x, a.back().y - a.front().y), 0.3) << "the robot did not move";
 }
 
+// ODE's QuickStep draws from ODE's one global random generator; each world keeps its own
+// state of it, so a simulator's motion does not depend on what other simulators in the process
+// did before (the tests, bench orb and the tools run several in one process).
+TEST(Determinism, SameSeedSameMotionWhateverRanBeforeInTheProcess) {
+  const auto w = worldFrom(room("  - {name: r, pose: [1.5, 2.5, 3.0]}\n  - {name: s, pose: [1.5, 1.5, 3.3]}\n"));
+  auto drive = [&]() {
+    Simulator sim(*w, {0.01, 5});
+    std::vector<double> xs;
+    for (int k = 0; k < 800; ++k) {  // into the west wall at an angle, then sliding along it
+      sim.setCommand(0, 0.5, k < 400 ? 0.0 : 0.6);
+      sim.setCommand(1, 0.5, -0.2);
+      sim.step();
+      xs.push_back(sim.truth(0).x);
+      xs.push_back(sim.truth(0).y);
+      xs.push_back(sim.truth(1).yaw);
+    }
+    EXPECT_GT(sim.contacts(0), 0);
+    return xs;
+  };
+  const std::vector<double> first = drive();
+  {  // another world steps in between, with contacts
+    const auto other = worldFrom(room("  - {name: r, pose: [3.0, 2.5, 0.0]}\n"));
+    Simulator sim(*other, {0.01, 9});
+    for (int k = 0; k < 777; ++k) {
+      sim.setCommand(0, 0.5, 0.3);
+      sim.step();
+    }
+  }
+  const std::vector<double> second = drive();
+  ASSERT_EQ(first.size(), second.size());
+  for (std::size_t k = 0; k < first.size(); ++k) ASSERT_EQ(first[k], second[k]) << "value " << k;
+}
+
 TEST(Faults, WheelSlipUnresponsiveAndCameraBlackout) {
   const auto w = worldFrom(room("  - {name: a, pose: [1.0, 1.5, 0.0]}\n  - {name: b, pose: [1.0, 3.5, 0.0]}\n",
                                 "odometry_noise: {per_m: 0.0, per_rad: 0.0}\n"

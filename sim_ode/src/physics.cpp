@@ -38,6 +38,11 @@ struct Physics::Agent {
 
 struct Physics::Impl {
   dWorldID world = nullptr;
+  // ODE's QuickStep reorders its constraint rows with ODE's one global random generator. Each
+  // world keeps its own state of it (restored before, saved after every step), so a world's
+  // motion does not depend on how many steps other worlds in the process took before. 0 is
+  // ODE's initial seed: the first world of a process moves as it did before this was kept.
+  unsigned long ode_rand = 0;
   dSpaceID static_space = nullptr;
   dSpaceID robot_space = nullptr;
   dJointGroupID contacts = nullptr;
@@ -238,7 +243,9 @@ void Physics::advance() {
     for (std::size_t j = i + 1; j < agents_.size(); ++j)
       if (agents_[j]->type == AgentType::Ground) near(&ctx, a.geom, agents_[j]->geom);
   }
+  dRandSetSeed(m.ode_rand);
   dWorldQuickStep(m.world, dt_);
+  m.ode_rand = dRandGetSeed();
   dJointGroupEmpty(m.contacts);
   // Keep planar bodies exactly planar (Plane2D drifts slowly in roll/pitch).
   for (auto& ap : agents_) {
