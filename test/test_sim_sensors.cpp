@@ -201,12 +201,67 @@ TEST(Camera, FastRenderersAgreeWithThePerPixelRayMarcher) {
         EXPECT_GT(exact, 0.995);
         EXPECT_GT(same, 0.99);
       } else {
-        // the bins march each pixel's ray along the bin's azimuth (1.5 deg wide): a side face
-        // gets the bin's entry distance, off by a few mm to cm, and occlusion edges move
-        // (measured: house 0.971 / 0.944, warehouse 0.958 / 0.901)
-        EXPECT_GT(near, 0.94);
-        EXPECT_GT(same, 0.88);
+        // each pixel's own ray gives its depth and texture position; occlusion is decided on
+        // the bin's vertical plane (1.5 deg wide), so pixels at occlusion edges may differ
+        // (measured: house 0.987 / 0.987, warehouse 0.983 / 0.983)
+        EXPECT_GT(exact, 0.975);
+        EXPECT_GT(same, 0.975);
       }
     }
   }
+}
+
+// The depth noise: sigma = depth_noise * z^2, Gaussian (from the quantile table), zero depth
+// untouched, deterministic per generator state.
+TEST(Camera, DepthNoiseIsGaussianWithSigmaKZSquared) {
+  const std::vector<float>& table = normalQuantileTable();
+  ASSERT_EQ(table.size(), kNormalTableSize);
+  double s1 = 0, s2 = 0;
+  for (float q : table) {
+    s1 += q;
+    s2 += double(q) * q;
+  }
+  EXPECT_NEAR(s1 / table.size(), 0.0, 1e-6);
+  EXPECT_NEAR(s2 / table.size(), 1.0, 1e-5);
+  EXPECT_NEAR(table.front(), -table.back(), 1e-5);
+  EXPECT_NEAR(table.back(), 4.33, 0.02);  // the quantile at 1 - 0.5 / 65536
+
+  CameraSpec spec;
+  spec.depth_noise = 0.0012;
+  const float z = 4.0f;
+  const double sigma = 0.0012 * z * z;
+  std::mt19937_64 rng(42);
+  long n = 0, within1 = 0, within2 = 0;
+  double sum = 0, sum2 = 0;
+  CameraFrame first;
+  for (int k = 0; k < 20; ++k) {
+    CameraFrame f;
+    f.depth = cv::Mat(spec.height, spec.width, CV_32FC1, cv::Scalar(z));
+    f.depth.at<float>(0, 0) = 0.0f;  // no return: stays 0
+    applyDepthNoise(spec, rng, &f);
+    EXPECT_EQ(f.depth.at<float>(0, 0), 0.0f);
+    if (k == 0) first = f;
+    for (int i = 1; i < spec.width * spec.height; ++i) {
+      const double e = f.depth.ptr<float>()[i] - z;
+      sum += e;
+      sum2 += e * e;
+      within1 += std::fabs(e) <= sigma;
+      within2 += std::fabs(e) <= 2 * sigma;
+      ++n;
+    }
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_LT(std::fabs(mean), 4 * sigma / std::sqrt(double(n)));
+  EXPECT_NEAR(sd / sigma, 1.0, 0.01);
+  EXPECT_NEAR(double(within1) / n, 0.6827, 0.005);
+  EXPECT_NEAR(double(within2) / n, 0.9545, 0.003);
+  // the same generator state gives the same frame; the next state another one
+  std::mt19937_64 again(42);
+  CameraFrame f;
+  f.depth = cv::Mat(spec.height, spec.width, CV_32FC1, cv::Scalar(z));
+  f.depth.at<float>(0, 0) = 0.0f;
+  applyDepthNoise(spec, again, &f);
+  EXPECT_EQ(cv::norm(f.depth, first.depth, cv::NORM_INF), 0.0);
+  applyDepthNoise(spec, again, &f);
+  EXPECT_GT(cv::norm(f.depth, first.depth, cv::NORM_INF), 0.0);
 }

@@ -374,7 +374,7 @@ bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, Ca
     // Assigns the pixels whose rays enter the surface of height H between r_b and r_e: the
     // ray of a pixel with rho (horizontal per unit descent) is below height H at r_e when
     // rho <= r_e / (cz - H); it entered through the side at r_b or through the top.
-    auto assign = [&](double r_b, double r_e, double H, int32_t src, int face) {
+    auto assign = [&](double r_b, double r_e, double H, int32_t src, int face, int cx, int cy) {
       const double drop = cz - H;
       const double g = r_e / drop;
       if (src == WorldGeometry::kTopFloor) {  // pass 1 drew these
@@ -383,28 +383,65 @@ bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, Ca
       }
       while (i < end && L.pixels[i].rho <= g) {
         const OverheadPixel& p = L.pixels[i];
-        const double t_top = drop * p.inv_dz, t_side = r_b * p.k;
+        // the pixel's own horizontal direction: exact texture position and side distance
+        const double dx = cyaw * p.cos_a - syaw * p.sin_a, dy = syaw * p.cos_a + cyaw * p.sin_a;
+        // Where the pixel's own ray enters the solid that the bin's ray entered at r_b (the
+        // map cell, or the box); the bin's r_b when the pixel's ray misses it.
+        double r_in = r_b;
+        int f = face < 0 ? 0 : face;
+        if (src == WorldGeometry::kTopWall) {
+          const double bx0 = g_.originX() + cx * res, by0 = g_.originY() + cy * res;
+          double lo = -kInf, hi = kInf;
+          int fa = f;
+          bool hit = true;
+          const double org[2] = {pose.x, pose.y}, dir[2] = {dx, dy}, lo_c[2] = {bx0, by0};
+          for (int k = 0; k < 2 && hit; ++k) {
+            if (std::fabs(dir[k]) < 1e-12) {
+              hit = org[k] >= lo_c[k] && org[k] <= lo_c[k] + res;
+              continue;
+            }
+            double ta = (lo_c[k] - org[k]) / dir[k], tb = (lo_c[k] + res - org[k]) / dir[k];
+            if (ta > tb) std::swap(ta, tb);
+            if (ta > lo) {
+              lo = ta;
+              fa = k;
+            }
+            hi = std::min(hi, tb);
+          }
+          if (hit && lo <= hi && lo >= 0.0) {
+            r_in = lo;
+            f = fa;
+          }
+        } else {
+          double t0, t1;
+          int fb;
+          if (boxSlab2D(static_cast<uint32_t>(src), pose.x, pose.y, dx, dy, &t0, &t1, &fb) && t0 >= 0.0) {
+            r_in = t0;
+            f = fb;
+          } else {
+            f = -1;  // face from the hit point below
+          }
+        }
+        const double t_top = drop * p.inv_dz, t_side = r_in * p.k;
         const bool side = t_side > t_top;
         const double t = side ? t_side : t_top;
-        const double rh = side ? r_b : drop * p.rho;
-        // the pixel's own horizontal direction gives the exact texture position
-        const double dx = cyaw * p.cos_a - syaw * p.sin_a, dy = syaw * p.cos_a + cyaw * p.sin_a;
+        const double rh = side ? r_in : drop * p.rho;
         const double x = pose.x + rh * dx, y = pose.y + rh * dy;
         uint8_t s;
-        if (src == WorldGeometry::kTopFloor) {
-          s = shadeHorizontal(2, 0, x, y, true);
-        } else if (!side) {
+        if (!side) {
           s = shadeHorizontal(src == WorldGeometry::kTopWall ? 0 : 1, static_cast<uint32_t>(std::max(src, 0)), x, y, true);
         } else if (src == WorldGeometry::kTopWall) {
-          s = shadeSide(Interval{r_b, r_e, 0, H, 0, face < 0 ? 0 : face, 0}, x, y, cz - t / p.inv_dz);
+          s = shadeSide(Interval{r_in, r_e, 0, H, 0, f, 0}, x, y, cz - t / p.inv_dz);
         } else {
           const uint32_t id = static_cast<uint32_t>(src);
           const Box& bx = g_.boxes()[id];
-          const double c = g_.boxCos(id), sn = g_.boxSin(id);
-          const double lx = c * (x - bx.center[0]) + sn * (y - bx.center[1]);
-          const double ly = -sn * (x - bx.center[0]) + c * (y - bx.center[1]);
-          const int f = std::fabs(lx) / bx.size[0] > std::fabs(ly) / bx.size[1] ? 0 : 1;
-          s = shadeSide(Interval{r_b, r_e, bx.zmin(), bx.zmax(), 1, f, id}, x, y, cz - t / p.inv_dz);
+          if (f < 0) {
+            const double c = g_.boxCos(id), sn = g_.boxSin(id);
+            const double lx = c * (x - bx.center[0]) + sn * (y - bx.center[1]);
+            const double ly = -sn * (x - bx.center[0]) + c * (y - bx.center[1]);
+            f = std::fabs(lx) / bx.size[0] > std::fabs(ly) / bx.size[1] ? 0 : 1;
+          }
+          s = shadeSide(Interval{r_in, r_e, bx.zmin(), bx.zmax(), 1, f, id}, x, y, cz - t / p.inv_dz);
         }
         const float tf = static_cast<float>(t);
         depth[p.index] = (tf >= min_r && tf <= max_r) ? tf : 0.0f;
@@ -416,18 +453,18 @@ bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, Ca
     const double r_end = cz * L.pixels[end - 1].rho + res;
     double s0 = 0.0, s1 = r_end;
     if (clipToRect(pose.x, pose.y, ex, ey, g_.bounds(), &s0, &s1) && s0 > 0)
-      assign(0.0, s0, 0.0, WorldGeometry::kTopFloor, -1);  // before the raster: floor
+      assign(0.0, s0, 0.0, WorldGeometry::kTopFloor, -1, 0, 0);  // before the raster: floor
     walkCells(
         g_, pose.x, pose.y, ex, ey, 0.0, r_end,
         [&](int cx, int cy, double sa, double sb, int face) {
-          assign(sa, sb, g_.topHeight(cx, cy), g_.topSource(cx, cy), face);
+          assign(sa, sb, g_.topHeight(cx, cy), g_.topSource(cx, cy), face, cx, cy);
           return i < end;
         },
         [&](double sa, double sb) {
-          assign(sa, sb, 0.0, WorldGeometry::kTopFloor, -1);
+          assign(sa, sb, 0.0, WorldGeometry::kTopFloor, -1, 0, 0);
           return i < end;
         });
-    assign(0.0, kInf, 0.0, WorldGeometry::kTopFloor, -1);  // the rest: floor beyond the raster
+    assign(0.0, kInf, 0.0, WorldGeometry::kTopFloor, -1, 0, 0);  // the rest: floor beyond the raster
   }
   return true;
 }

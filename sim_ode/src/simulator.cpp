@@ -138,14 +138,62 @@ void applyBlur(const CameraSpec& spec, CameraFrame* frame) {
   frame->intensity = blurred;
 }
 
+namespace {
+
+// The standard normal's inverse CDF by bisection on erfc (once, for the table below).
+double normalQuantile(double p) {
+  double lo = -10.0, hi = 10.0;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p) lo = mid;
+    else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+const std::vector<float>& normalQuantileTable() {
+  static const std::vector<float> table = [] {
+    std::vector<double> q(kNormalTableSize);
+    double sum2 = 0.0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      q[i] = normalQuantile((static_cast<double>(i) + 0.5) / static_cast<double>(q.size()));
+      sum2 += q[i] * q[i];
+    }
+    const double scale = 1.0 / std::sqrt(sum2 / static_cast<double>(q.size()));  // unit variance
+    std::vector<float> out(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) out[i] = static_cast<float>(q[i] * scale);
+    return out;
+  }();
+  return table;
+}
+
 void applyDepthNoise(const CameraSpec& spec, std::mt19937_64& rng, CameraFrame* frame) {
   if (spec.depth_noise <= 0.0) return;
-  std::normal_distribution<float> n01(0.0f, 1.0f);
+  // One draw of the agent's generator seeds a SplitMix64 stream for the frame; each 64-bit
+  // output gives four 16-bit indices into the table of equally likely normal quantiles.
+  // std::normal_distribution per pixel had cost 8 % of a whole experiment.
+  const float* q = normalQuantileTable().data();
+  uint64_t state = rng(), bits = 0;
+  int left = 0;
   const float k = static_cast<float>(spec.depth_noise);
   for (int v = 0; v < frame->depth.rows; ++v) {
     float* d = frame->depth.ptr<float>(v);
-    for (int u = 0; u < frame->depth.cols; ++u)
-      if (d[u] > 0.0f) d[u] = std::max(1e-3f, d[u] + k * d[u] * d[u] * n01(rng));
+    for (int u = 0; u < frame->depth.cols; ++u) {
+      if (!(d[u] > 0.0f)) continue;
+      if (left == 0) {
+        uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        bits = z ^ (z >> 31);
+        left = 4;
+      }
+      const float n = q[bits & 0xffffu];
+      bits >>= 16;
+      --left;
+      d[u] = std::max(1e-3f, d[u] + k * d[u] * d[u] * n);
+    }
   }
 }
 

@@ -30,7 +30,11 @@ struct TrajectoryPoint {
 // The camera model on top of the geometric render, as renderCamera applies it: the optical blur
 // (spec.blur_sigma, intensity only) and the depth noise (spec.depth_noise, sigma = k z^2).
 void applyBlur(const CameraSpec& spec, CameraFrame* frame);
+// The noise is N(0, 1) drawn from a table of kNormalTableSize equally likely quantiles (scaled
+// to unit variance; |n| <= 4.3), indexed by a SplitMix64 stream that one draw of `rng` seeds.
 void applyDepthNoise(const CameraSpec& spec, std::mt19937_64& rng, CameraFrame* frame);
+constexpr std::size_t kNormalTableSize = 65536;
+const std::vector<float>& normalQuantileTable();
 
 class Simulator {
  public:
