@@ -61,7 +61,8 @@ struct RobotState {
 struct ExplorationContext {
   int robot = 0;                          // index into robots of the robot being decided for
   std::vector<RobotState> robots;         // the whole team, this robot included
-  const GridMap* merged_map = nullptr;    // all agents, in robot_0's frame
+  const GridMap* merged_map = nullptr;    // the ground robots' maps merged, in robot_0's frame (the
+                                          // team map with the UAVs feeds only the metrics)
   const GridMap* iou_map = nullptr;       // overlap of the ground robots' maps
   std::vector<Point2D> assigned_goals;    // every goal issued so far, all robots, in order
   std::vector<Point2D> saved_goals;       // goals this robot reached (re-localization targets)
