@@ -32,9 +32,12 @@ inline uint32_t hash3(int32_t a, int32_t b, uint32_t c) {
   return h;
 }
 
-// Clips the 2D ray p + s d (s in [s0, s1]) to the raster rectangle; false if it misses.
-bool clipToRect(double px, double py, double dx, double dy, const Bounds& b, double* s0, double* s1) {
+// Clips the 2D ray p + s d (s in [s0, s1]) to a rectangle; false if it misses. `face` (if
+// given) is the axis whose side raised s0 (0 = x, 1 = y), or -1 when s0 was not raised.
+bool clipToRect(double px, double py, double dx, double dy, const Bounds& b, double* s0, double* s1,
+                int* face = nullptr) {
   const double p[2] = {px, py}, d[2] = {dx, dy}, lo[2] = {b.min_x, b.min_y}, hi[2] = {b.max_x, b.max_y};
+  if (face) *face = -1;
   for (int k = 0; k < 2; ++k) {
     if (std::fabs(d[k]) < 1e-12) {
       if (p[k] < lo[k] || p[k] > hi[k]) return false;
@@ -42,7 +45,10 @@ bool clipToRect(double px, double py, double dx, double dy, const Bounds& b, dou
     }
     double ta = (lo[k] - p[k]) / d[k], tb = (hi[k] - p[k]) / d[k];
     if (ta > tb) std::swap(ta, tb);
-    *s0 = std::max(*s0, ta);
+    if (ta > *s0) {
+      *s0 = ta;
+      if (face) *face = k;
+    }
     *s1 = std::min(*s1, tb);
   }
   return *s0 <= *s1;
@@ -391,25 +397,11 @@ bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, Ca
         int f = face < 0 ? 0 : face;
         if (src == WorldGeometry::kTopWall) {
           const double bx0 = g_.originX() + cx * res, by0 = g_.originY() + cy * res;
-          double lo = -kInf, hi = kInf;
-          int fa = f;
-          bool hit = true;
-          const double org[2] = {pose.x, pose.y}, dir[2] = {dx, dy}, lo_c[2] = {bx0, by0};
-          for (int k = 0; k < 2 && hit; ++k) {
-            if (std::fabs(dir[k]) < 1e-12) {
-              hit = org[k] >= lo_c[k] && org[k] <= lo_c[k] + res;
-              continue;
-            }
-            double ta = (lo_c[k] - org[k]) / dir[k], tb = (lo_c[k] + res - org[k]) / dir[k];
-            if (ta > tb) std::swap(ta, tb);
-            if (ta > lo) {
-              lo = ta;
-              fa = k;
-            }
-            hi = std::min(hi, tb);
-          }
-          if (hit && lo <= hi && lo >= 0.0) {
-            r_in = lo;
+          double s_a = 0.0, s_b = kInf;
+          int fa;
+          // entered from outside (a camera above the cell keeps the bin's distance)
+          if (clipToRect(pose.x, pose.y, dx, dy, {bx0, by0, bx0 + res, by0 + res}, &s_a, &s_b, &fa) && fa >= 0) {
+            r_in = s_a;
             f = fa;
           }
         } else {
