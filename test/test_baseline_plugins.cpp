@@ -222,6 +222,65 @@ TEST(SpanningTreeUtility, KnownFrontierAddsNoEdgesAndLostScoresZero) {
   EXPECT_EQ(c[0].utility, 0.0);
 }
 
+TEST(SpanningTreeUtility, SkippingPointBlocksOutsideTheFrustumChangesNothing) {
+  // 60 keyframes of 150 points each, scattered over a 16 x 16 m floor: keyframe k's points lie
+  // within 1 m of a random spot (its blocks' boxes are small), and every 7th keyframe's are spread over the whole floor (so
+  // that their blocks cover everything and are never skipped). Candidates in every direction,
+  // paths of 1 - 12 m. Culled and full visits must give the same graph, bit for bit.
+  GraphScene s;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-8.0, 8.0), near(-1.0, 1.0), h(0.0, 0.6);
+  s.graph = PoseGraphView{};
+  for (int k = 0; k < 60; ++k) {
+    PoseGraphView::Node n;
+    n.id = 10 + k;
+    n.pose(2, 3) = 0.3;
+    s.graph.nodes.push_back(n);
+    if (k > 0) {
+      PoseGraphView::Edge e;
+      e.from = 10 + k - 1;
+      e.to = 10 + k;
+      e.information = Eigen::Matrix<double, 6, 6>::Identity() * (50.0 + k);
+      s.graph.edges.push_back(e);
+    }
+    const double cx = U(rng), cy = U(rng);
+    for (int i = 0; i < 150; ++i) {
+      PoseGraphView::MapPoint p;
+      p.position = k % 7 == 3 ? Eigen::Vector3d(U(rng), U(rng), h(rng)) : Eigen::Vector3d(cx + near(rng), cy + near(rng), h(rng));
+      p.observed_by = {10 + k};
+      if (i % 3 == 0) p.observed_by.push_back(10 + (k + 1) % 60);
+      s.graph.points.push_back(p);
+    }
+  }
+  s.map = GridMap(200, 200, 0.1, {-10, -10, 0});  // all unknown: sigma = 1 everywhere
+  s.ctx.robots[0].pose_graph = &s.graph;
+  s.ctx.robots[0].local_map = &s.map;
+  // min_covisible 1: every point a node sees moves some edge's weight, so a point wrongly
+  // skipped shows
+  auto u = makePlugin<SpanningTreeUtility>("acslam::UtilityFunction", "acslam::SpanningTreeUtility",
+                                           {{"min_covisible", int64_t{1}}});
+  int linked = 0;
+  for (int c = 0; c < 40; ++c) {
+    const double yaw = 2 * M_PI * c / 40.0, len = 1.0 + 11.0 * (c % 5) / 4.0;
+    const double sx = near(rng), sy = near(rng);
+    GoalCandidate g = candidate(sx + len * std::cos(yaw), sy + len * std::sin(yaw), 0.0);
+    g.path = {{sx, sy, yaw},
+              {sx + 0.5 * len * std::cos(yaw), sy + 0.5 * len * std::sin(yaw), yaw},
+              {sx + len * std::cos(yaw), sy + len * std::sin(yaw), yaw}};
+    const auto culled = u->hallucinate(s.ctx, g, true), full = u->hallucinate(s.ctx, g, false);
+    ASSERT_EQ(culled.nodes, full.nodes) << "candidate " << c;
+    ASSERT_EQ(culled.covisibility_edges, full.covisibility_edges) << "candidate " << c;
+    ASSERT_EQ(culled.edges.size(), full.edges.size()) << "candidate " << c;
+    for (std::size_t e = 0; e < full.edges.size(); ++e) {
+      EXPECT_EQ(culled.edges[e].a, full.edges[e].a);
+      EXPECT_EQ(culled.edges[e].b, full.edges[e].b);
+      EXPECT_EQ(culled.edges[e].weight, full.edges[e].weight) << "candidate " << c << " edge " << e;  // bitwise
+    }
+    linked += full.covisibility_edges;
+  }
+  EXPECT_GT(linked, 200);  // the scene links hallucinated nodes to keyframes: the check has teeth
+}
+
 // --- DCM ----------------------------------------------------------------------------------------
 
 TEST(DcmUtility, CostOfDistanceGoalProximityAndGain) {

@@ -108,31 +108,77 @@ void SpanningTreeUtility::onInitialize() {
   if (full_covisible_ < 1) full_covisible_ = 1;
 }
 
+void SpanningTreeUtility::buildBlocks(const std::vector<PoseGraphView::MapPoint>& points, std::vector<Box>& out) {
+  out.clear();
+  out.reserve((points.size() + kBlockPoints - 1) / kBlockPoints);
+  for (std::size_t b = 0; b < points.size(); b += kBlockPoints) {
+    const std::size_t e = std::min(points.size(), b + kBlockPoints);
+    Box box{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+            -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (std::size_t i = b; i < e; ++i) {
+      const Eigen::Vector3d& q = points[i].position;
+      // a NaN coordinate makes the box cover everything: such a block is never skipped
+      if (!(q.x() == q.x()) || !(q.y() == q.y())) {
+        box = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+               std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        break;
+      }
+      box.min_x = std::min(box.min_x, q.x());
+      box.min_y = std::min(box.min_y, q.y());
+      box.max_x = std::max(box.max_x, q.x());
+      box.max_y = std::max(box.max_y, q.y());
+    }
+    out.push_back(box);
+  }
+}
+
 SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinate(const ExplorationContext& context,
-                                                                  const GoalCandidate& candidate) const {
+                                                                  const GoalCandidate& candidate, bool cull) const {
+  Prepared prep;
+  if (context.self().pose_graph) prepare(*context.self().pose_graph, cull, prep);
+  return hallucinateWith(context, candidate, prep);
+}
+
+void SpanningTreeUtility::prepare(const PoseGraphView& g, bool cull, Prepared& out) {
+  out.index.clear();
+  out.base_edges.clear();
+  out.blocks.clear();
+  out.newest = 0;
+  out.cull = cull;
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+    out.index[g.nodes[i].id] = static_cast<int>(i);
+    if (g.nodes[i].id > g.nodes[static_cast<std::size_t>(out.newest)].id) out.newest = static_cast<int>(i);
+  }
+  for (const auto& e : g.edges) {
+    const auto a = out.index.find(e.from), b = out.index.find(e.to);
+    if (a == out.index.end() || b == out.index.end()) continue;
+    out.base_edges.push_back({a->second, b->second, edgeInformationDopt(e.information)});
+  }
+  if (cull) buildBlocks(g.points, out.blocks);
+}
+
+SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const ExplorationContext& context,
+                                                                      const GoalCandidate& candidate,
+                                                                      const Prepared& prep) const {
   Hallucinated h;
   const RobotState& self = context.self();
   const PoseGraphView* g = self.pose_graph;
   if (!g || g->nodes.empty()) return h;
-  std::unordered_map<int, int> index;
-  int newest = 0;
-  for (std::size_t i = 0; i < g->nodes.size(); ++i) {
-    index[g->nodes[i].id] = static_cast<int>(i);
-    if (g->nodes[i].id > g->nodes[static_cast<std::size_t>(newest)].id) newest = static_cast<int>(i);
-  }
+  const auto& index = prep.index;
+  const int newest = prep.newest;
+  const std::vector<Box>* blocks = prep.cull ? &prep.blocks : nullptr;
   h.nodes = static_cast<int>(g->nodes.size());
-  for (const auto& e : g->edges) {
-    const auto a = index.find(e.from), b = index.find(e.to);
-    if (a == index.end() || b == index.end()) continue;
-    h.edges.push_back({a->second, b->second, edgeInformationDopt(e.information)});
-  }
+  h.edges = prep.base_edges;
   if (g->edges.empty()) return h;
 
   const GridMap* map = context.map(map_);
-  const double sigma = map && !map->empty() ? unknownFractionDisc(*map, candidate.frontier.point, sigma_radius_) : 0.0;
+  const double sigma = map && !map->empty()
+                           ? unknownFractionDisc(*map, candidate.frontier.point, sigma_radius_)
+                           : 0.0;
   // the path in the graph's (SLAM) frame
-  Path path = candidate.path.size() >= 2 ? candidate.path
-                                         : Path{self.pose, {candidate.frontier.point.x, candidate.frontier.point.y, 0.0}};
+  Path path = candidate.path.size() >= 2
+                  ? candidate.path
+                  : Path{self.pose, {candidate.frontier.point.x, candidate.frontier.point.y, 0.0}};
   const Pose2D& o = self.slam_origin;
   const double co = std::cos(o.yaw), so = std::sin(o.yaw);
   for (Pose2D& q : path) {
@@ -140,7 +186,8 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinate(const Explora
     q = {co * dx + so * dy, -so * dx + co * dy, q.yaw - o.yaw};
   }
   double length = 0.0;
-  for (std::size_t i = 1; i < path.size(); ++i) length += distance(path[i - 1].position(), path[i].position());
+  for (std::size_t i = 1; i < path.size(); ++i)
+    length += distance(path[i - 1].position(), path[i].position());
   if (length <= 0.0) return h;
   const int k = std::max(1, static_cast<int>(std::ceil(length / node_spacing_ - 1e-9)));
   std::vector<Pose2D> nodes = resample(path, length / k);
@@ -164,36 +211,75 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinate(const Explora
       R.col(2) = Eigen::Vector3d(std::cos(q.yaw), std::sin(q.yaw), 0.0);
       const Eigen::Vector3d t(q.x, q.y, cam_z);
       const CameraModel& cam = context.camera;
-      std::map<int, Matrix6d> info;  // keyframe id -> accumulated J^T J
-      std::map<int, int> count;
-      for (const auto& mp : g->points) {
-        const Eigen::Vector3d d = mp.position - t;
-        if (std::fabs(d.x()) > max_depth_ || std::fabs(d.y()) > max_depth_) continue;
-        const Eigen::Vector3d pc = R.transpose() * d;
-        const double z = pc.z();
-        if (z <= 1e-6 || z > max_depth_) continue;
-        const double u = cam.fx * pc.x() / z + cam.cx, v = cam.fy * pc.y() / z + cam.cy;
-        if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
-        Eigen::Matrix<double, 2, 3> jp;
-        jp << cam.fx / z, 0.0, -cam.fx * pc.x() / (z * z), 0.0, cam.fy / z, -cam.fy * pc.y() / (z * z);
-        Eigen::Matrix<double, 3, 6> js;
-        js.leftCols<3>().setIdentity();
-        js.rightCols<3>() << 0.0, pc.z(), -pc.y(), -pc.z(), 0.0, pc.x(), pc.y(), -pc.x(), 0.0;  // -[pc]x
-        const Eigen::Matrix<double, 2, 6> J = -jp * js;
-        const Matrix6d jtj = J.transpose() * J;
-        for (int kf : mp.observed_by) {
-          auto it = info.find(kf);
-          if (it == info.end()) it = info.emplace(kf, Matrix6d::Zero()).first;
-          it->second += jtj;
-          ++count[kf];
+      // keyframe id -> slot of its accumulated J^T J and point count (the last keyframe is
+      // remembered: consecutive points mostly share their keyframe)
+      std::map<int, std::size_t> slot_of;
+      std::vector<Matrix6d> info;
+      std::vector<int> count;
+      int last_kf = 0;
+      std::size_t last_slot = std::numeric_limits<std::size_t>::max();
+      // Where a point can pass the tests below: within max_depth in x and y, and in the planar
+      // footprint of the frustum, the triangle from the camera to the far corners at depth
+      // max_depth (optical x in [-cx, width - cx) / fx times the depth). Blocks whose box misses
+      // it (with a margin against rounding) hold no such point.
+      const double fwd_x = R(0, 2), fwd_y = R(1, 2), right_x = R(0, 0), right_y = R(1, 0);
+      const double a = -cam.cx / cam.fx, b = (cam.width - cam.cx) / cam.fx, D = max_depth_;
+      const double cx1 = D * (fwd_x + a * right_x), cy1 = D * (fwd_y + a * right_y);
+      const double cx2 = D * (fwd_x + b * right_x), cy2 = D * (fwd_y + b * right_y);
+      constexpr double kMargin = 1e-3;
+      const bool wedge = std::isfinite(cx1) && std::isfinite(cy1) && std::isfinite(cx2) && std::isfinite(cy2);
+      const double lo_x = t.x() + (wedge ? std::max(-D, std::min({0.0, cx1, cx2})) : -D) - kMargin;
+      const double hi_x = t.x() + (wedge ? std::min(D, std::max({0.0, cx1, cx2})) : D) + kMargin;
+      const double lo_y = t.y() + (wedge ? std::max(-D, std::min({0.0, cy1, cy2})) : -D) - kMargin;
+      const double hi_y = t.y() + (wedge ? std::min(D, std::max({0.0, cy1, cy2})) : D) + kMargin;
+      const std::size_t n_points = g->points.size();
+      for (std::size_t begin = 0; begin < n_points; begin += kBlockPoints) {
+        if (blocks) {
+          const Box& bx = (*blocks)[begin / kBlockPoints];
+          if (bx.max_x < lo_x || bx.min_x > hi_x || bx.max_y < lo_y || bx.min_y > hi_y) continue;
+        }
+        const std::size_t end = std::min(n_points, begin + kBlockPoints);
+        for (std::size_t pi = begin; pi < end; ++pi) {
+          const auto& mp = g->points[pi];
+          const Eigen::Vector3d d = mp.position - t;
+          if (std::fabs(d.x()) > max_depth_ || std::fabs(d.y()) > max_depth_) continue;
+          const Eigen::Vector3d pc = R.transpose() * d;
+          const double z = pc.z();
+          if (z <= 1e-6 || z > max_depth_) continue;
+          const double u = cam.fx * pc.x() / z + cam.cx, v = cam.fy * pc.y() / z + cam.cy;
+          if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
+          Eigen::Matrix<double, 2, 3> jp;
+          jp << cam.fx / z, 0.0, -cam.fx * pc.x() / (z * z), 0.0, cam.fy / z,
+              -cam.fy * pc.y() / (z * z);
+          Eigen::Matrix<double, 3, 6> js;
+          js.leftCols<3>().setIdentity();
+          js.rightCols<3>() << 0.0, pc.z(), -pc.y(), -pc.z(), 0.0, pc.x(), pc.y(), -pc.x(),
+              0.0;  // -[pc]x
+          const Eigen::Matrix<double, 2, 6> J = -jp * js;
+          const Matrix6d jtj = J.transpose() * J;
+          for (int kf : mp.observed_by) {
+            if (kf != last_kf || last_slot == std::numeric_limits<std::size_t>::max()) {
+              auto it = slot_of.find(kf);
+              if (it == slot_of.end()) {
+                it = slot_of.emplace(kf, info.size()).first;
+                info.push_back(Matrix6d::Zero());
+                count.push_back(0);
+              }
+              last_kf = kf;
+              last_slot = it->second;
+            }
+            info[last_slot] += jtj;
+            ++count[last_slot];
+          }
         }
       }
-      for (const auto& [kf, c] : count) {
+      for (const auto& [kf, slot] : slot_of) {
+        const int c = count[slot];
         if (c < min_covisible_) continue;
         const auto idx = index.find(kf);
         if (idx == index.end()) continue;
         const double w = std::min(1.0, static_cast<double>(c) / full_covisible_);
-        h.edges.push_back({idx->second, me, edgeInformationDopt(info[kf] * (w * scale))});
+        h.edges.push_back({idx->second, me, edgeInformationDopt(info[slot] * (w * scale))});
         ++h.covisibility_edges;
       }
     }
@@ -202,16 +288,18 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinate(const Explora
   return h;
 }
 
-void SpanningTreeUtility::score(const ExplorationContext& context, std::vector<GoalCandidate>& candidates) {
+void SpanningTreeUtility::score(const ExplorationContext& context,
+                                std::vector<GoalCandidate>& candidates) {
   requireInitialized("SpanningTreeUtility::score");
   const RobotState& self = context.self();
   const bool usable = self.slam_state != SlamState::Lost && self.pose_graph && !self.pose_graph->edges.empty();
+  if (usable) prepare(*self.pose_graph, true, prepared_);
   for (GoalCandidate& c : candidates) {
     if (!usable) {
       c.utility = 0.0;
       continue;
     }
-    const Hallucinated h = hallucinate(context, c);
+    const Hallucinated h = hallucinateWith(context, c, prepared_);
     double ld = logDetAnchoredLaplacian(h.nodes, h.edges, 0.0);
     if (!std::isfinite(ld)) ld = logDetAnchoredLaplacian(h.nodes, h.edges, epsilon_);
     c.utility = std::isfinite(ld) ? normalizedSpanningTrees(h.nodes, ld) : 0.0;

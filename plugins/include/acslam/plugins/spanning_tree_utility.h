@@ -12,6 +12,7 @@
 // LOST or a graph without edges: U = 0 for every candidate.
 #pragma once
 
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,7 +48,12 @@ class SpanningTreeUtility : public UtilityFunction {
     std::vector<WeightedEdge> edges;
     int new_nodes = 0, covisibility_edges = 0;
   };
-  Hallucinated hallucinate(const ExplorationContext& context, const GoalCandidate& candidate) const;
+  // The map points are visited in blocks of kBlockPoints consecutive points; a block whose
+  // planar bounding box misses a hallucinated node's frustum is skipped whole. The points that
+  // remain are visited in the same order, so the result is bit-identical to visiting every point
+  // (cull = false, for tests).
+  Hallucinated hallucinate(const ExplorationContext& context, const GoalCandidate& candidate, bool cull = true) const;
+  static constexpr std::size_t kBlockPoints = 64;
 
  protected:
   void onInitialize() override;
@@ -56,6 +62,23 @@ class SpanningTreeUtility : public UtilityFunction {
   std::string map_ = "local";
   double node_spacing_ = 3.0, sigma_radius_ = 0.5, max_depth_ = 3.0, epsilon_ = 1e-3;
   int min_covisible_ = 60, full_covisible_ = 160;
+  struct Box {
+    double min_x, min_y, max_x, max_y;
+  };
+  // what every candidate of one score() call shares: node index by keyframe id, the newest
+  // node, the graph's own edges with their weights, the point blocks' planar bounding boxes
+  struct Prepared {
+    std::unordered_map<int, int> index;
+    int newest = 0;
+    std::vector<WeightedEdge> base_edges;
+    std::vector<Box> blocks;
+    bool cull = true;
+  };
+  Prepared prepared_;
+  static void prepare(const PoseGraphView& g, bool cull, Prepared& out);
+  Hallucinated hallucinateWith(const ExplorationContext& context, const GoalCandidate& candidate,
+                               const Prepared& prep) const;
+  static void buildBlocks(const std::vector<PoseGraphView::MapPoint>& points, std::vector<Box>& out);
 };
 
 }  // namespace acslam
