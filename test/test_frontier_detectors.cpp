@@ -216,6 +216,43 @@ TEST(RealMap, HousePartialMapFrontiers) {
   EXPECT_GT(static_cast<double>(shared), 0.8 * static_cast<double>(total));
 }
 
+TEST(OpenCv, SameMapReusesTheResultChangedMapIsDetectedAgain) {
+  ASSERT_TRUE(fileExists(houseMap())) << "missing shared map " << houseMap();
+  const GridMap truth = loadMap(houseMap());
+  const GridMap small = revealFrom(truth, {0.0, 0.0}, 3.0), large = revealFrom(truth, {0.0, 0.0}, 4.5);
+  GridMap moved(small.width(), small.height(), small.resolution(),
+                {small.origin().x + 1.0, small.origin().y, small.origin().yaw});
+  moved.data() = small.data();
+  GridMap one_cell = small;  // one more free cell next to a frontier cell
+  const auto same = [](const Frontiers& a, const Frontiers& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].point.x != b[i].point.x || a[i].point.y != b[i].point.y || a[i].size != b[i].size ||
+          a[i].cells.size() != b[i].cells.size() || a[i].source != b[i].source)
+        return false;
+      for (std::size_t k = 0; k < a[i].cells.size(); ++k)
+        if (a[i].cells[k].x != b[i].cells[k].x || a[i].cells[k].y != b[i].cells[k].y) return false;
+    }
+    return true;
+  };
+  const auto d = opencv();
+  const Frontiers first = d->detectOnMap(small);
+  ASSERT_GE(first.size(), 2u);
+  const Cell c = first[0].cells.front();
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx)
+      if (one_cell.inBounds(c.x + dx, c.y + dy) && one_cell.at(c.x + dx, c.y + dy) < 0) one_cell.set(c.x + dx, c.y + dy, 0);
+  EXPECT_TRUE(same(d->detectOnMap(small), first));
+  // each changed map gives what a fresh detector finds, and not the previous answer
+  for (const GridMap* m : std::vector<const GridMap*>{&large, &moved, &one_cell, &small}) {
+    const Frontiers again = d->detectOnMap(*m), fresh = opencv()->detectOnMap(*m);
+    EXPECT_TRUE(same(again, fresh));
+    if (m != &small) {
+      EXPECT_FALSE(same(again, first));
+    }
+  }
+}
+
 TEST(Filters, MinSizeAndPassThrough) {
   Frontiers fs(3);
   fs[0].size = 3;

@@ -8,6 +8,10 @@
 namespace acslam {
 
 void OpenCvFrontierDetector::onInitialize() {
+  {
+    std::lock_guard<std::mutex> lock(memo_mutex_);
+    memo_.valid = false;  // new parameters, new results
+  }
   const ParamSet& p = parameters();
   map_ = p.getString("map");
   thr_ = thresholdsFrom(p, id());
@@ -28,6 +32,24 @@ Frontiers OpenCvFrontierDetector::detect(const ExplorationContext& context) {
 }
 
 Frontiers OpenCvFrontierDetector::detectOnMap(const GridMap& map) const {
+  std::lock_guard<std::mutex> lock(memo_mutex_);
+  Memo& m = memo_;
+  if (m.valid && m.w == map.width() && m.h == map.height() && m.res == map.resolution() &&
+      m.origin.x == map.origin().x && m.origin.y == map.origin().y && m.origin.yaw == map.origin().yaw &&
+      m.data == map.data())
+    return m.out;
+  m.valid = false;  // (stays invalid if compute throws)
+  m.out = compute(map);
+  m.w = map.width();
+  m.h = map.height();
+  m.res = map.resolution();
+  m.origin = map.origin();
+  m.data = map.data();
+  m.valid = true;
+  return m.out;
+}
+
+Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const {
   const int w = map.width(), h = map.height();
   if (w < 3 || h < 3) return {};
   // Grid row y is image row y (no flip needed: the result goes back to grid cells).

@@ -3,6 +3,9 @@
 // touching unknown, grouped by external contours into frontiers with a size.
 #pragma once
 
+#include <mutex>
+#include <vector>
+
 #include "acslam/frontier_detector.h"
 #include "acslam/grid_map.h"
 
@@ -11,7 +14,9 @@ namespace acslam {
 class OpenCvFrontierDetector : public FrontierDetector {
  public:
   Frontiers detect(const ExplorationContext& context) override;
-  // The algorithm on one grid (what detect() runs on the configured map).
+  // The algorithm on one grid (what detect() runs on the configured map). A grid equal to the
+  // previous one (geometry and every cell) gets the previous result without running again: the
+  // robots of a team detect on the same merged map in each decision cycle.
   Frontiers detectOnMap(const GridMap& map) const;
 
  protected:
@@ -24,6 +29,17 @@ class OpenCvFrontierDetector : public FrontierDetector {
   int obstacle_margin_ = 2;
   double min_radius_ = 0;
   double split_length_ = 0;
+  Frontiers compute(const GridMap& map) const;
+  struct Memo {
+    bool valid = false;
+    int w = 0, h = 0;
+    double res = 0;
+    Pose2D origin;
+    std::vector<int8_t> data;
+    Frontiers out;
+  };
+  mutable std::mutex memo_mutex_;
+  mutable Memo memo_;
 };
 
 }  // namespace acslam
