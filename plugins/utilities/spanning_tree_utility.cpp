@@ -226,7 +226,8 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
       const double a = -cam.cx / cam.fx, b = (cam.width - cam.cx) / cam.fx, D = max_depth_;
       const double cx1 = D * (fwd_x + a * right_x), cy1 = D * (fwd_y + a * right_y);
       const double cx2 = D * (fwd_x + b * right_x), cy2 = D * (fwd_y + b * right_y);
-      constexpr double kMargin = 1e-3;
+      constexpr double kMargin = 1e-3, kPreMargin = 1e-6;
+      const bool lateral = cam.fx > 0 && std::isfinite(a) && std::isfinite(b);
       const bool wedge = std::isfinite(cx1) && std::isfinite(cy1) && std::isfinite(cx2) && std::isfinite(cy2);
       const double lo_x = t.x() + (wedge ? std::max(-D, std::min({0.0, cx1, cx2})) : -D) - kMargin;
       const double hi_x = t.x() + (wedge ? std::min(D, std::max({0.0, cx1, cx2})) : D) + kMargin;
@@ -243,6 +244,11 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
           const auto& mp = g->points[pi];
           const Eigen::Vector3d d = mp.position - t;
           if (std::fabs(d.x()) > max_depth_ || std::fabs(d.y()) > max_depth_) continue;
+          // (culling only) cheap planar pre-tests of the depth and the image column below, with
+          // a margin so that they only drop points the exact tests drop too
+          const double zq = fwd_x * d.x() + fwd_y * d.y(), xq = right_x * d.x() + right_y * d.y();
+          if (blocks && (zq <= 1e-6 - kPreMargin || zq > D + kPreMargin)) continue;
+          if (blocks && lateral && (xq < a * zq - kPreMargin * (1.0 + std::fabs(a)) || xq > b * zq + kPreMargin * (1.0 + std::fabs(b)))) continue;
           const Eigen::Vector3d pc = R.transpose() * d;
           const double z = pc.z();
           if (z <= 1e-6 || z > max_depth_) continue;

@@ -49,9 +49,10 @@ class SpanningTreeUtility : public UtilityFunction {
     int new_nodes = 0, covisibility_edges = 0;
   };
   // The map points are visited in blocks of kBlockPoints consecutive points; a block whose
-  // planar bounding box misses a hallucinated node's frustum is skipped whole. The points that
-  // remain are visited in the same order, so the result is bit-identical to visiting every point
-  // (cull = false, for tests).
+  // planar bounding box misses a hallucinated node's frustum is skipped whole, and a point
+  // outside the frustum's planar footprint is dropped before it is projected. The points that
+  // remain are visited in the same order, so the result is bit-identical to projecting every
+  // point (cull = false, for tests).
   Hallucinated hallucinate(const ExplorationContext& context, const GoalCandidate& candidate, bool cull = true) const;
   static constexpr std::size_t kBlockPoints = 64;
 
