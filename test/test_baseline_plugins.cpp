@@ -535,6 +535,38 @@ TEST(RrtFrontierDetector, DetectsPointsOnTheBorderOfUnknownSpace) {
   EXPECT_TRUE(d->detect(ctx).empty());
 }
 
+TEST(RrtFrontierDetector, NearestVertexIsTheLastOfLeastDistance) {
+  // against the plain scan with distance() (std::hypot), including exact ties, duplicates,
+  // near-ties one ulp apart, tiny and huge coordinates
+  const auto plain = [](const std::vector<Point2D>& tree, const Point2D& p) {
+    std::size_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < tree.size(); ++i)
+      if (distance(tree[i], p) <= best) {
+        best = distance(tree[i], p);
+        nearest = i;
+      }
+    return nearest;
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-10.0, 10.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double scale = trial % 4 == 0 ? 1e-155 : trial % 4 == 1 ? 1e150 : 1.0;
+    std::vector<Point2D> tree;
+    const int n = 1 + trial % 50;
+    for (int i = 0; i < n; ++i) tree.push_back({scale * U(rng), scale * U(rng)});
+    const Point2D p{scale * U(rng), scale * U(rng)};
+    if (trial % 3 == 0) tree.push_back(tree[static_cast<std::size_t>(trial) % tree.size()]);  // a duplicate
+    if (trial % 5 == 0) tree.push_back({2 * p.x - tree[0].x, 2 * p.y - tree[0].y});          // a mirrored tie
+    if (trial % 7 == 0) tree.push_back({std::nextafter(tree[0].x, 1e300), tree[0].y});        // one ulp off
+    ASSERT_EQ(RrtFrontierDetector::nearestVertex(tree, p), plain(tree, p)) << "trial " << trial;
+  }
+  const std::vector<Point2D> ties = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {2, 0}};
+  EXPECT_EQ(RrtFrontierDetector::nearestVertex(ties, {0, 0}), 3u);  // four at distance 1: the last
+  const std::vector<Point2D> bad = {{std::nan(""), 0}, {std::nan(""), 1}};
+  EXPECT_EQ(RrtFrontierDetector::nearestVertex(bad, {0, 0}), plain(bad, {0, 0}));
+}
+
 TEST(RrtFrontierDetector, WallsStopTheTreesAndSteerCapsTheStep) {
   GridMap m = halfKnown();
   for (int y = 0; y < 40; ++y) m.set(29, y, 100);  // a wall seals the unknown half off

@@ -1,5 +1,6 @@
 #include "acslam/plugins/rrt_frontier_detector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -60,6 +61,42 @@ RrtFrontierDetector::March RrtFrontierDetector::march(const GridMap& map, const 
   return March::Free;
 }
 
+std::size_t RrtFrontierDetector::nearestVertex(const std::vector<Point2D>& tree, const Point2D& p) {
+  // The vertex of least distance(), the last one on ties. std::hypot is slow (a third of a
+  // MEXP run went into it), so squared distances pick the few vertices within rounding of the
+  // least one and only those are compared by distance(): the same vertex as comparing all.
+  double least = std::numeric_limits<double>::infinity();
+  for (const Point2D& v : tree) {
+    const double dx = v.x - p.x, dy = v.y - p.y;
+    least = std::min(least, dx * dx + dy * dy);
+  }
+  // hypot is within an ulp of the true distance, the squares within a few ulps of the true
+  // squares: a vertex whose distance() can tie the least lies within 1e-12 relative of it
+  const double bound = least * (1.0 + 1e-12) + std::numeric_limits<double>::denorm_min();
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  bool any = false;
+  for (std::size_t i = 0; i < tree.size(); ++i) {
+    const double dx = tree[i].x - p.x, dy = tree[i].y - p.y;
+    if (!(dx * dx + dy * dy <= bound)) continue;
+    any = true;
+    const double d = distance(tree[i], p);
+    if (d <= best) {
+      best = d;
+      nearest = i;
+    }
+  }
+  if (any) return nearest;
+  for (std::size_t i = 0; i < tree.size(); ++i) {  // non-finite coordinates: compare them all
+    const double d = distance(tree[i], p);
+    if (d <= best) {
+      best = d;
+      nearest = i;
+    }
+  }
+  return nearest;
+}
+
 bool RrtFrontierDetector::grow(const GridMap& map, std::vector<Point2D>& tree, double eta, std::mt19937& rng,
                                Point2D* detected) const {
   const double x0 = map.origin().x, y0 = map.origin().y;
@@ -68,15 +105,7 @@ bool RrtFrontierDetector::grow(const GridMap& map, std::vector<Point2D>& tree, d
   // specified bit for bit across standard libraries)
   const double ux = static_cast<double>(rng()) / 4294967296.0, uy = static_cast<double>(rng()) / 4294967296.0;
   const Point2D sample{x0 + ux * w, y0 + uy * h};
-  std::size_t nearest = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < tree.size(); ++i) {
-    const double d = distance(tree[i], sample);
-    if (d <= best) {
-      best = d;
-      nearest = i;
-    }
-  }
+  const std::size_t nearest = nearestVertex(tree, sample);
   const Point2D target = steer(tree[nearest], sample, eta);
   Point2D reached;
   switch (march(map, tree[nearest], target, &reached)) {

@@ -29,6 +29,8 @@ class RrtFrontierDetector : public FrontierDetector {
   // The march from a to b (b within eta of a); `reached` receives the point where it stopped.
   March march(const GridMap& map, const Point2D& a, const Point2D& b, Point2D* reached) const;
   static Point2D steer(const Point2D& from, const Point2D& to, double eta);
+  // The vertex nearest to p by distance(), the last one on ties (tree not empty).
+  static std::size_t nearestVertex(const std::vector<Point2D>& tree, const Point2D& p);
   // Vertices of a robot's trees (for tests and pictures).
   std::size_t globalTreeSize(const std::string& robot) const;
   std::size_t localTreeSize(const std::string& robot) const;
