@@ -1,6 +1,8 @@
 // The command-line tool: the frontier demo end to end, `plugins`, and bad input (one-line
 // error, non-zero exit, never a crash).
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -166,6 +168,70 @@ TEST(SimCli, OrbRepeatabilityBenchmark) {
     EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.out;
     EXPECT_EQ(lines(r.out), 1u) << bad << "\n" << r.out;
   }
+}
+
+// bench-slam, 30 s of the house tour: the BENCH line's per-agent fields, and the two CSVs it
+// writes; the keyframe ATE recomputed from keyframes.csv equals the reported one.
+TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
+  const std::string sim = ACSLAM_SIM_CLI;
+  const std::string out = makeTempDir();
+  const auto r = runCommand(sim + " bench-slam --world " + sourceDir() + "/worlds/house.yaml --route " + sourceDir() +
+                            "/worlds/routes/house_tour.yaml --duration 30 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto at = r.out.rfind("BENCH ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const YAML::Node b = YAML::Load(r.out.substr(at + 6));
+  for (const char* k : {"ate_rmse_m", "ate_rmse_no_lc_m", "ate_kf_rmse_m", "ate_kf_rmse_no_lc_m", "loop_closures", "lost_events"})
+    ASSERT_EQ(b[k].size(), 3u) << k;
+  std::map<std::string, std::pair<double, int>> se;  // agent -> squared errors, keyframes
+  std::ifstream kf(out + "/keyframes.csv");
+  std::string line;
+  std::getline(kf, line);
+  EXPECT_EQ(line, "agent,t,x,y,yaw,true_x,true_y");
+  while (std::getline(kf, line)) {
+    std::stringstream ss(line);
+    std::string agent, v;
+    std::getline(ss, agent, ',');
+    std::vector<double> x;
+    while (std::getline(ss, v, ',')) x.push_back(std::stod(v));
+    ASSERT_EQ(x.size(), 6u) << line;
+    se[agent].first += (x[1] - x[4]) * (x[1] - x[4]) + (x[2] - x[5]) * (x[2] - x[5]);
+    ++se[agent].second;
+  }
+  ASSERT_EQ(se.size(), 3u);
+  const std::vector<std::string> agents = {"robot_0", "robot_1", "uav_0"};
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    ASSERT_GT(se[agents[i]].second, 5) << agents[i];
+    EXPECT_NEAR(std::sqrt(se[agents[i]].first / se[agents[i]].second), b["ate_kf_rmse_m"][i].as<double>(), 2e-4) << agents[i];
+  }
+  std::ifstream tr(out + "/trajectories.csv");
+  std::getline(tr, line);
+  EXPECT_EQ(line, "agent,t,state,x,y,yaw,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw");
+  long rows = 0;
+  while (std::getline(tr, line)) ++rows;
+  EXPECT_EQ(rows, 3 * 150);  // 5 Hz for 30 s, three agents
+}
+
+// scripts/slam_windows.py on a hand-made trajectories.csv: the SLAM overestimates a straight
+// drive by 10 %, the odometry is exact; a window with a LOST frame is skipped.
+TEST(SimCli, SlamWindowsScriptOnAKnownTrajectory) {
+  const std::string dir = makeTempDir();
+  {
+    std::ofstream f(dir + "/trajectories.csv");
+    f << "agent,t,state,x,y,yaw,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw\n";
+    for (int k = 0; k <= 15; ++k) {
+      const double x = 0.1 * k;
+      f << "robot_0," << 0.2 * k << "," << (k == 12 ? "lost" : "ok") << ",0,0,0," << 1.1 * x << ",0,0," << x << ",0,0," << x
+        << ",0,0\n";
+    }
+  }
+  const auto r = runCommand("/usr/bin/python3 " + sourceDir() + "/scripts/slam_windows.py " + dir + "/trajectories.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  // windows [0, 5] and [5, 10]; [10, 15] holds the LOST frame
+  EXPECT_TRUE(has(r.out, "robot_0          2   0.0500    0.0000   0.0000    0.0000   0.500")) << r.out;
+  const auto bad = runCommand("/usr/bin/python3 " + sourceDir() + "/scripts/slam_windows.py " + dir + "/missing.csv");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_TRUE(has(bad.out, "missing.csv")) << bad.out;
 }
 
 TEST(SimCli, WorldInfoAndBadInput) {

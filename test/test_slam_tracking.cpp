@@ -323,6 +323,99 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   RecordProperty("keyframes", static_cast<int>(lc.keyframes().size()));
 }
 
+TEST(OdometryFusion, IncrementInformationFollowsTheNoiseModelThroughTheCameraMount) {
+  // camera 0.3 m above the base origin looking forward (optical z = base x, x = -base y,
+  // y = -base z); 0.16 m straight ahead, no turn: base sigmas x 0.02 sqrt(0.16) = 0.008 m,
+  // y 0.002 m (the floor), yaw 0.002 rad (the floor), height 0.005 m, roll and pitch 0.005 rad
+  const Eigen::Isometry3d base_T_cam = sim::CameraPose{0, 0, 0.3, 0, 0}.toIsometry();
+  const AgentSlamParams::OdometryNoiseModel noise;
+  const Matrix6d info = odometryIncrementInformation({1.0, 2.0, M_PI / 2}, {1.0, 2.16, M_PI / 2}, base_T_cam, noise);
+  const Matrix6d cov = info.inverse();
+  // along the optical axis: the forward error plus the camera's swing under pitch (0.3 m lever)
+  EXPECT_NEAR(cov(2, 2), 0.008 * 0.008 + 0.09 * 0.005 * 0.005, 1e-10);
+  // sideways: the lateral floor plus the swing under roll
+  EXPECT_NEAR(cov(0, 0), 0.002 * 0.002 + 0.09 * 0.005 * 0.005, 1e-10);
+  // vertical: the height sigma; rotation about the optical y axis (the base's vertical): yaw
+  EXPECT_NEAR(cov(1, 1), 0.005 * 0.005, 1e-10);
+  EXPECT_NEAR(cov(4, 4), 0.002 * 0.002, 1e-12);
+  // a turn of 1 rad in place: yaw sigma 0.01 rad
+  const Matrix6d turn = odometryIncrementInformation({0, 0, 0}, {0, 0, 1.0}, base_T_cam, noise).inverse();
+  EXPECT_NEAR(turn(4, 4), 0.01 * 0.01, 1e-12);
+}
+
+TEST(OdometryFusion, FusedTrackingDriftsLessThanVisualOrOdometryAlone) {
+  // One lap of the corridor loop (28 m) with Kinect-like depth noise and the default odometry
+  // noise, no loop closure: the tracker with the odometry's increment information against the
+  // same tracker without it, and against the odometry itself (RMSE of the position over the lap).
+  std::ifstream in(sourceDir() + "/worlds/corridor_loop.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto w = sim::openWorld(writeWorld(text.str() + "camera: {depth_noise: 0.0012}\n"));
+  sim::Simulator sim(*w, {0.01, 11});
+  const sim::CameraSpec spec = w->spec.robots[0].camera;
+  const Eigen::Isometry3d base_T_cam = sim::CameraPose{0, 0, spec.mount_height, 0, 0}.toIsometry();
+  const Pose2D spawn = w->spec.robots[0].pose;
+  TrackerParams params;
+  params.loop_closure = false;
+  TrackerParams shut = params;
+  shut.odom_fusion_gate = 0.0;  // every frame gated: the visual estimate alone
+  Tracker fused(cameraOf(spec), params), visual(cameraOf(spec), params), gated(cameraOf(spec), shut);
+  double gated_apart = 0;
+  OrbExtractor orb;
+  AgentSlamParams::OdometryNoiseModel noise;
+  noise.per_m = w->spec.odometry_noise.per_m;
+  noise.per_rad = w->spec.odometry_noise.per_rad;
+  double se_fused = 0, se_visual = 0, se_odom = 0;
+  long n = 0, frames = 0;
+  bool have_last = false;
+  Pose2D last;
+  sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
+    if (i != 0 || frames++ % 2) return;  // 5 Hz, as the experiment
+    const Pose2D o = sim.odometry(0);
+    const Eigen::Isometry3d odom_T_cam = basePose(o.x, o.y, o.yaw) * base_T_cam;
+    const RgbdFrame rf = orb.extract(f.intensity, f.depth, cameraOf(spec), f.stamp);
+    const Matrix6d info = have_last ? odometryIncrementInformation(last, o, base_T_cam, noise) : Matrix6d::Identity();
+    fused.track(rf, &odom_T_cam, have_last ? &info : nullptr);
+    visual.track(rf, &odom_T_cam);
+    gated.track(rf, &odom_T_cam, have_last ? &info : nullptr);
+    gated_apart = std::max(gated_apart, (gated.pose().translation() - visual.pose().translation()).norm());
+    last = o;
+    have_last = true;
+    const sim::BodyState s = sim.truth(0);
+    const Eigen::Vector3d truth = (basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam).translation();
+    se_fused += (fused.pose().translation() - truth).head<2>().squaredNorm();
+    se_visual += (visual.pose().translation() - truth).head<2>().squaredNorm();
+    se_odom += (odom_T_cam.translation() - truth).head<2>().squaredNorm();
+    ++n;
+  });
+  const std::vector<Point2D> route = {{9.15, 0.85}, {9.15, 6.15}, {0.85, 6.15}, {0.85, 0.85}, {4.0, 0.85}};
+  std::size_t next = 0;
+  for (int k = 0; k < 12000 && next < route.size(); ++k) {
+    const sim::BodyState s = sim.truth(0);
+    const double dx = route[next].x - s.x, dy = route[next].y - s.y;
+    if (std::hypot(dx, dy) < 0.15) {
+      ++next;
+      continue;
+    }
+    const double err = std::remainder(std::atan2(dy, dx) - s.yaw, 2 * M_PI);
+    sim.setCommand(0, std::fabs(err) < 0.3 ? 0.4 : 0.05, std::clamp(2.0 * err, -1.0, 1.0));
+    sim.step();
+  }
+  ASSERT_EQ(next, route.size()) << "the script did not finish the lap";
+  ASSERT_GT(n, 100);
+  const double r_fused = std::sqrt(se_fused / n), r_visual = std::sqrt(se_visual / n), r_odom = std::sqrt(se_odom / n);
+  RecordProperty("rmse_fused_mm", static_cast<int>(1000 * r_fused));
+  RecordProperty("rmse_visual_mm", static_cast<int>(1000 * r_visual));
+  RecordProperty("rmse_odometry_mm", static_cast<int>(1000 * r_odom));
+  EXPECT_LT(r_fused, r_visual);
+  EXPECT_LT(r_fused, r_odom);
+  EXPECT_GT(fused.fusedFrames(), 100);
+  EXPECT_EQ(fused.gatedFrames(), 0);
+  EXPECT_EQ(gated.fusedFrames(), 0);
+  EXPECT_GT(gated.gatedFrames(), 100);
+  EXPECT_EQ(gated_apart, 0.0);  // a closed gate is the visual-only tracker, frame for frame
+}
+
 TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
   // robot_0 looks around in room A, crosses the door, looks around in room B and comes back;
   // its OctoMap projected in the ground band is compared with the true reachable-space grid.

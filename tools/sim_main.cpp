@@ -558,12 +558,15 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
 
 int cmdBenchSlam(const std::vector<std::string>& args) {
   std::string route_file;
+  bool fusion = true;
   std::vector<std::string> rest;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
+    else if (args[i] == "--no-odom-fusion") fusion = false;
     else rest.push_back(args[i]);
   }
   RunOptions o = parseRun(rest, true);
+  acslam::makeDirectories(o.out, "--out");  // before the run: an unwritable folder fails now
   const int slam_every = 2;  // SLAM at 5 Hz on the 10 Hz camera
   auto world = acslam::sim::openWorld(o.world);
   for (auto& r : world->spec.robots) {
@@ -579,6 +582,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   struct Agent {
     std::unique_ptr<acslam::AgentSlam> lc, nolc;
     std::vector<double> err_lc, err_nolc;
+    std::map<double, std::pair<double, double>> truth_at;  // frame stamp -> true (x, y) in the start frame
+    std::vector<std::string> rows;                          // trajectories.csv
     long frames = 0;
     double nolc_s = 0;
   };
@@ -588,6 +593,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     acslam::AgentSlamParams p;
     p.orb.features = 300;
     p.tracker.reanchor_after_frames = 25;  // 5 s of LOST at 5 Hz
+    p.odometry.per_m = world->spec.odometry_noise.per_m;  // the odometry fusion's noise model
+    p.odometry.per_rad = world->spec.odometry_noise.per_rad;
+    p.tracker.odom_fusion = fusion;
     if (r.type == AgentType::Uav) {
       // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude
       p.mapper.z_min = 1.0 - r.altitude;
@@ -617,6 +625,14 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     const auto e_lc = a.lc->basePose(), e_no = a.nolc->basePose();
     a.err_lc.push_back(std::hypot(e_lc.x - truth.translation().x(), e_lc.y - truth.translation().y()));
     a.err_nolc.push_back(std::hypot(e_no.x - truth.translation().x(), e_no.y - truth.translation().y()));
+    a.truth_at[f.stamp] = {truth.translation().x(), truth.translation().y()};
+    const auto st = a.lc->tracker().state();
+    char row[400];
+    std::snprintf(row, sizeof row, "%s,%.2f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", r.name.c_str(), f.stamp,
+                  st == acslam::SlamState::Ok ? "ok" : st == acslam::SlamState::Lost ? "lost" : "init", e_lc.x, e_lc.y, e_lc.yaw,
+                  e_no.x, e_no.y, e_no.yaw, truth.translation().x(), truth.translation().y(),
+                  std::atan2(truth.linear()(1, 0), truth.linear()(0, 0)), odom.x, odom.y, odom.yaw);
+    a.rows.push_back(row);
   });
   std::cerr << "bench slam: " << world->spec.name << ", " << sim.agents() << " agents, " << o.duration << " s" << std::endl;
   const auto t0 = Clock::now();
@@ -687,7 +703,13 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   }
   std::cout << "world " << world->spec.name << ", " << o.duration << " s, SLAM at " << 10.0 / slam_every
             << " Hz, 300 ORB features, depth noise 0.0012 z^2\n";
-  std::string ate = "[", ate_no = "[", lcs = "[", lost = "[";
+  std::string ate = "[", ate_no = "[", ate_kf = "[", ate_kf_no = "[", lcs = "[", lost = "[";
+  // per frame: the estimate with and without loop closure, the truth and the odometry, all in
+  // the agent's start frame; per keyframe: its final estimate (after every loop closure) and the truth
+  std::ofstream traj(o.out + "/trajectories.csv"), kfcsv(o.out + "/keyframes.csv");
+  if (!traj || !kfcsv) throw std::runtime_error("bench slam: cannot write " + o.out + "/trajectories.csv and keyframes.csv");
+  traj << "agent,t,state,x,y,yaw,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw\n";
+  kfcsv << "agent,t,x,y,yaw,true_x,true_y\n" << std::fixed;
   for (std::size_t i = 0; i < sim.agents(); ++i) {
     auto rmse = [](const std::vector<double>& e) {
       double s = 0;
@@ -697,7 +719,25 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     const auto& a = agents[i];
     const auto& tm = a.lc->timing();
     const double r_lc = rmse(a.err_lc), r_no = rmse(a.err_nolc);
-    std::cout << "  " << sim.robot(i).name << ": ATE RMSE " << r_lc << " m (no loop closure " << r_no << " m), "
+    auto kf_errors = [&](const acslam::AgentSlam& slam) {
+      std::vector<double> e;
+      for (const auto& [stamp, pose] : slam.keyframeBasePoses()) {
+        const auto it = a.truth_at.find(stamp);
+        if (it != a.truth_at.end()) e.push_back(std::hypot(pose.x - it->second.first, pose.y - it->second.second));
+      }
+      return e;
+    };
+    const double k_lc = rmse(kf_errors(*a.lc)), k_no = rmse(kf_errors(*a.nolc));
+    for (const std::string& row : a.rows) traj << row << "\n";
+    for (const auto& [stamp, pose] : a.lc->keyframeBasePoses()) {
+      const auto it = a.truth_at.find(stamp);
+      if (it == a.truth_at.end()) continue;
+      kfcsv << sim.robot(i).name << "," << std::setprecision(2) << stamp << std::setprecision(4) << "," << pose.x << ","
+            << pose.y << "," << pose.yaw << "," << it->second.first << "," << it->second.second << "\n";
+    }
+    std::cout << "  " << sim.robot(i).name << ": ATE RMSE " << r_lc << " m (no loop closure " << r_no
+              << " m), keyframe trajectory " << k_lc << " m (" << k_no << " m), odometry fused in "
+              << a.lc->tracker().fusedFrames() << " frames (gated " << a.lc->tracker().gatedFrames() << "), "
               << a.lc->tracker().loopClosures() << " loop closures, " << a.lc->tracker().lostEvents() << " LOST events, "
               << a.lc->tracker().keyframes().size() << " keyframes, D-opt " << std::setprecision(6) << a.lc->dOptimality()
               << std::setprecision(3) << "; per frame: tracking " << 1000 * tm.tracking_s / std::max(1L, tm.frames)
@@ -706,6 +746,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     const std::string sep = i ? ", " : "";
     ate += sep + std::to_string(r_lc);
     ate_no += sep + std::to_string(r_no);
+    ate_kf += sep + std::to_string(k_lc);
+    ate_kf_no += sep + std::to_string(k_no);
     lcs += sep + std::to_string(a.lc->tracker().loopClosures());
     lost += sep + std::to_string(a.lc->tracker().lostEvents());
   }
@@ -716,7 +758,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   cv::imwrite(o.out + "/merged_map.png", acslam::renderMap(merged, 2));
   std::cout << "BENCH {\"bench\": \"slam\", \"world\": \"" << jsonEscape(world->spec.name) << "\", \"sim_s\": "
             << o.duration << ", \"wall_s\": " << wall << ", \"rtf\": " << o.duration / wall << ", \"ate_rmse_m\": " << ate
-            << "], \"ate_rmse_no_lc_m\": " << ate_no << "], \"loop_closures\": " << lcs << "], \"lost_events\": " << lost
+            << "], \"ate_rmse_no_lc_m\": " << ate_no << "], \"ate_kf_rmse_m\": " << ate_kf << "], \"ate_kf_rmse_no_lc_m\": " << ate_kf_no
+            << "], \"loop_closures\": " << lcs << "], \"lost_events\": " << lost
             << "], \"coverage_pct\": " << coverage << ", \"agreement_pct\": " << (known ? 100.0 * agree / known : 0.0)
             << ", \"peak_rss_mb\": " << peakRssMb() << "}" << std::endl;
   return 0;

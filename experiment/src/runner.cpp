@@ -195,9 +195,12 @@ void configureCameras(std::vector<sim::RobotSpec>& robots, const Settings& st) {
   }
 }
 
-AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st) {
+AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const sim::OdometryNoise& odometry) {
   AgentSlamParams p;
+  p.odometry.per_m = odometry.per_m;
+  p.odometry.per_rad = odometry.per_rad;
   p.orb.features = st.orb_features;
+  p.tracker.odom_fusion = st.odom_fusion;
   p.tracker.reanchor_after_frames = static_cast<int>(std::lround(5.0 * st.slam_rate));  // 5 s of LOST
   if (r.type == AgentType::Uav) {
     // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude
@@ -245,7 +248,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   std::vector<std::unique_ptr<AgentSlam>> slam;
   for (std::size_t i = 0; i < n; ++i) {
     const auto& r = simulator.robot(i);
-    slam.push_back(std::make_unique<AgentSlam>(sim::pinholeCamera(r.camera), sim::baseToCamera(r), slamParams(r, st)));
+    slam.push_back(std::make_unique<AgentSlam>(sim::pinholeCamera(r.camera), sim::baseToCamera(r), slamParams(r, st, world->spec.odometry_noise)));
     team.push_back({r.name, r.type == AgentType::Uav, relative(r0, r.pose)});
   }
   Executor executor(team, plugins, st.executor);

@@ -107,6 +107,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
               {{"control_rate", {&s.control_rate, 1, 100, false}},
                {"slam_rate", {&s.slam_rate, 0.5, 10, false}},
                {"orb_features", {&features, 50, 5000, true}},
+               {"odom_fusion", {nullptr, 0, 0, false, &s.odom_fusion}},
                {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
                {"uav_speed", {&s.uav_speed, 0.05, 10, false}},
                {"sample_period", {&s.sample_period, 0.1, 3600, false}}});

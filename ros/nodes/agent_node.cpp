@@ -120,7 +120,7 @@ class Agent {
 
     if (map_topic_.empty())
       slam_ = std::make_unique<AgentSlam>(sim::pinholeCamera(spec.camera), sim::baseToCamera(spec),
-                                          experiment::slamParams(spec, settings_));
+                                          experiment::slamParams(spec, settings_, team_.odometry_noise));
     if (!is_uav_) {
       link_ = std::make_unique<dist::ActionServerLink>(robot_, server_timeout_);
       merge_ = std::make_unique<RemoteMergeFilter>(link_.get());

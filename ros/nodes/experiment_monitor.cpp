@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     ROS_FATAL("experiment_monitor: %s", e.what());
     return 2;
   }
-  const dist::Team team{world->spec.robots, experiment::teamOf(world->spec.robots, world_path), ""};
+  const dist::Team team{world->spec.robots, experiment::teamOf(world->spec.robots, world_path), "", world->spec.odometry_noise};
   const Pose2D r0 = experiment::commonFrameOf(world->spec.robots);
   const Pose2D world_in_common = relative(r0, {0, 0, 0});
   CoverageMeter team_cov(world->ground_truth, world_in_common, world->free_area_m2);

@@ -16,7 +16,9 @@ std::string slamFrame(const std::string& robot) { return robot + "/map"; }
 
 Team loadTeam(const std::string& world_file) {
   Team t;
-  t.robots = sim::loadWorld(world_file).robots;
+  const sim::WorldSpec w = sim::loadWorld(world_file);
+  t.robots = w.robots;
+  t.odometry_noise = w.odometry_noise;
   t.agents = experiment::teamOf(t.robots, world_file);
   for (const auto& r : t.robots)
     if (r.type == sim::AgentType::Ground) {

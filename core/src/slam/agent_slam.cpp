@@ -40,12 +40,43 @@ void AgentSlam::insertKeyframe(const Keyframe& k, bool lazy) {
   inserted_at_[static_cast<std::size_t>(k.id)] = k.world_T_camera.translation();
 }
 
+Matrix6d odometryIncrementInformation(const Pose2D& from, const Pose2D& to, const Eigen::Isometry3d& base_T_camera,
+                                      const AgentSlamParams::OdometryNoiseModel& n) {
+  // the increment in the earlier base frame
+  const double c = std::cos(from.yaw), s = std::sin(from.yaw);
+  const double dx = c * (to.x - from.x) + s * (to.y - from.y), dy = -s * (to.x - from.x) + c * (to.y - from.y);
+  const double dyaw = std::remainder(to.yaw - from.yaw, 2 * M_PI);
+  Eigen::Matrix<double, 6, 1> sd;
+  sd << std::max(n.min_m, n.per_m * std::sqrt(std::fabs(dx))), std::max(n.min_m, n.per_m * std::sqrt(std::fabs(dy))),
+      n.planar_m, n.planar_rad, n.planar_rad, std::max(n.min_rad, n.per_rad * std::sqrt(std::fabs(dyaw)));
+  const Matrix6d cov_base = sd.cwiseProduct(sd).asDiagonal();
+  // base perturbation e -> camera perturbation Ad(base_T_camera^-1) e
+  const Eigen::Isometry3d X = base_T_camera.inverse();
+  const Eigen::Matrix3d R = X.linear();
+  const Eigen::Vector3d t = X.translation();
+  Eigen::Matrix3d tx;
+  tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+  Matrix6d A = Matrix6d::Zero();
+  A.topLeftCorner<3, 3>() = R;
+  A.topRightCorner<3, 3>() = tx * R;
+  A.bottomRightCorner<3, 3>() = R;
+  const Matrix6d cov_cam = A * cov_base * A.transpose();
+  return cov_cam.inverse();
+}
+
 TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double stamp, const Pose2D* odom_base) {
   auto t0 = Clock::now();
   const RgbdFrame f = orb_.extract(gray, depth, camera_, stamp);
   Eigen::Isometry3d odom_T_cam;
-  if (odom_base) odom_T_cam = baseIsometry(*odom_base) * base_T_camera_;
-  const TrackResult r = tracker_.track(f, odom_base ? &odom_T_cam : nullptr);
+  Matrix6d odom_info;
+  const bool have_info = odom_base && have_last_odom_;
+  if (odom_base) {
+    odom_T_cam = baseIsometry(*odom_base) * base_T_camera_;
+    if (have_info) odom_info = odometryIncrementInformation(last_odom_base_, *odom_base, base_T_camera_, params_.odometry);
+    last_odom_base_ = *odom_base;
+    have_last_odom_ = true;
+  }
+  const TrackResult r = tracker_.track(f, odom_base ? &odom_T_cam : nullptr, have_info ? &odom_info : nullptr);
   timing_.tracking_s += since(t0);
   ++timing_.frames;
   const auto& kfs = tracker_.keyframes();
@@ -93,6 +124,17 @@ Pose2D AgentSlam::basePose() const {
   const Eigen::Isometry3d b = tracker_.pose() * base_T_camera_.inverse();
   const Eigen::Vector3d x = b.linear().col(0);
   return {b.translation().x(), b.translation().y(), std::atan2(x.y(), x.x())};
+}
+
+std::vector<std::pair<double, Pose2D>> AgentSlam::keyframeBasePoses() const {
+  std::vector<std::pair<double, Pose2D>> out;
+  out.reserve(tracker_.keyframes().size());
+  for (const Keyframe& k : tracker_.keyframes()) {
+    const Eigen::Isometry3d b = k.world_T_camera * base_T_camera_.inverse();
+    const Eigen::Vector3d x = b.linear().col(0);
+    out.push_back({k.stamp, {b.translation().x(), b.translation().y(), std::atan2(x.y(), x.x())}});
+  }
+  return out;
 }
 
 double AgentSlam::dOptimality() const {

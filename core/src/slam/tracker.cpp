@@ -114,10 +114,11 @@ bool Tracker::closeLoop() {
   return false;
 }
 
-TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom) {
+TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom, const Matrix6d* odom_info) {
   TrackResult r;
   // Prediction from odometry (or constant position).
   Eigen::Isometry3d predicted = world_T_camera_;
+  const bool fuse = params_.odom_fusion && odom && odom_info && have_odom_;
   if (odom) {
     if (have_odom_) predicted = world_T_camera_ * (last_odom_.inverse() * *odom);
     else predicted = *odom;  // the world frame is the odometry frame
@@ -156,6 +157,24 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
       }
     }
     r.inliers = static_cast<int>(est.inliers.size());
+    if (good && fuse) {
+      // information-weighted mean on the tangent at the visual estimate, unless the two
+      // disagree beyond their uncertainties (squared Mahalanobis distance of the difference
+      // above odom_fusion_gate: wheel slip, a bump, a wrong match), when the visual estimate
+      // stands alone
+      const Matrix6d Lv = params_.visual_information_scale * est.information;
+      const Eigen::Matrix<double, 6, 1> toward = PoseGraph::edgeError(est.T, predicted, Eigen::Isometry3d::Identity());
+      const Eigen::LDLT<Matrix6d> L(Lv + *odom_info);
+      const Eigen::Matrix<double, 6, 1> step = L.solve(*odom_info * toward);
+      // (Sv + So)^-1 = Lo (Lv + Lo)^-1 Lv
+      const double d2 = toward.dot(*odom_info * L.solve(Lv * toward));
+      if (step.allFinite() && std::isfinite(d2) && d2 <= params_.odom_fusion_gate) {
+        est.T = PoseGraph::retract(est.T, step);
+        ++fused_frames_;
+      } else {
+        ++gated_frames_;
+      }
+    }
     if (good) {
       const Keyframe& ref = keyframes_[static_cast<std::size_t>(ref_)];
       world_T_camera_ = est.T;

@@ -32,6 +32,16 @@ struct AgentSlamParams {
   // ... and only when some keyframe moved at least this far from where it was inserted (m):
   // smaller corrections leave the map within a voxel of the corrected poses.
   double rebuild_min_shift = 0.10;
+  // The odometry's noise, for the tracker's odometry fusion (TrackerParams::odom_fusion): the
+  // base's planar increment since the previous frame has standard deviations per_m * sqrt(|dx|)
+  // and per_m * sqrt(|dy|) (m) and per_rad * sqrt(|dyaw|) (rad), at least min_m and min_rad;
+  // height, roll and pitch (a ground robot on a flat floor, a UAV holding its altitude) change
+  // by planar_m and planar_rad at most. The defaults are sim_ode's default odometry noise.
+  struct OdometryNoiseModel {
+    double per_m = 0.02, per_rad = 0.01;
+    double min_m = 0.002, min_rad = 0.002;
+    double planar_m = 0.005, planar_rad = 0.005;
+  } odometry;
 };
 
 struct AgentSlamTiming {
@@ -51,6 +61,8 @@ class AgentSlam {
 
   const Tracker& tracker() const { return tracker_; }
   Pose2D basePose() const;  // SLAM estimate of the base in the world frame
+  // (stamp, base pose) of every keyframe at its current estimate, after all loop closures so far
+  std::vector<std::pair<double, Pose2D>> keyframeBasePoses() const;
   // Mean edge D-optimality of the pose graph (higher = more uncertain); 0 without edges.
   double dOptimality() const;
   // Marginal covariance of the newest keyframe.
@@ -84,6 +96,13 @@ class AgentSlam {
   mutable int view_loops_ = -1;
   mutable double dopt_ = 0.0;
   mutable std::vector<double> edge_dopt_;  // D-optimality of each tracker edge so far
+  Pose2D last_odom_base_;
+  bool have_last_odom_ = false;
 };
+
+// The information of the camera's motion between two odometry readings of the base (a right
+// perturbation of the camera pose, [translation (m), rotation (rad)]), from the noise model.
+Matrix6d odometryIncrementInformation(const Pose2D& from, const Pose2D& to, const Eigen::Isometry3d& base_T_camera,
+                                      const AgentSlamParams::OdometryNoiseModel& noise);
 
 }  // namespace acslam

@@ -12,6 +12,7 @@
 // frame of the first frame.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -65,6 +66,19 @@ struct TrackerParams {
   // frame's motion away. ORB-SLAM2 gets the same from its local map. After a relocalization the
   // relocalized frame is that candidate (the matched keyframe may barely overlap what follows).
   bool previous_frame_fallback = true;
+  // Odometry fusion: a frame tracked OK is the information-weighted mean of its visual estimate
+  // (the RANSAC information times visual_information_scale) and the odometry prediction (the
+  // previous pose moved by the odometry increment, with the increment's information that the
+  // caller passes to track()). Without that information the visual estimate stands alone; so
+  // it does when the two differ by more than odom_fusion_gate in squared Mahalanobis distance
+  // (over their summed covariances). The gate is off by default: gross disagreements already
+  // fail the plausibility test (max_jump), and a chi-square gate needs calibrated informations.
+  // With the RANSAC's, chi-square's 0.999 quantile for 6 degrees of freedom (22.46) dropped 2 %
+  // of the ground robots' frames and 22 % of the UAV's on bench slam's tour and raised robot_1's
+  // ATE from 0.11 to 0.37 m (the frames where the visual estimate is worst are the ones gated).
+  bool odom_fusion = true;
+  double visual_information_scale = 1.0;
+  double odom_fusion_gate = std::numeric_limits<double>::infinity();
 };
 
 struct Keyframe {
@@ -98,8 +112,11 @@ class Tracker {
   Tracker(const PinholeCamera& camera, const TrackerParams& params = {});
 
   // odom_T_camera: the camera pose from wheel odometry at this frame (nullptr: none, constant
-  // position prior and no fallback).
-  TrackResult track(const RgbdFrame& frame, const Eigen::Isometry3d* odom_T_camera);
+  // position prior and no fallback). odom_increment_information: the information of the camera
+  // motion since the previous frame's odometry, in the tangent of a right perturbation
+  // [translation (m), rotation (rad)] (nullptr: no fusion).
+  TrackResult track(const RgbdFrame& frame, const Eigen::Isometry3d* odom_T_camera,
+                    const Matrix6d* odom_increment_information = nullptr);
 
   SlamState state() const { return state_; }
   const Eigen::Isometry3d& pose() const { return world_T_camera_; }
@@ -108,6 +125,9 @@ class Tracker {
   int lostEvents() const { return lost_events_; }
   int relocalizations() const { return relocalizations_; }
   int loopClosures() const { return loop_closures_; }
+  // frames fused with the odometry, and frames where the gate kept the visual estimate alone
+  long fusedFrames() const { return fused_frames_; }
+  long gatedFrames() const { return gated_frames_; }
   const PoseGraph& graph() const { return graph_; }
 
  private:
@@ -125,6 +145,7 @@ class Tracker {
   Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_odom_ = Eigen::Isometry3d::Identity();
   bool have_odom_ = false;
+  long fused_frames_ = 0, gated_frames_ = 0;
   std::vector<Keyframe> keyframes_;
   std::vector<PoseGraphEdge> edges_;
   int ref_ = -1;

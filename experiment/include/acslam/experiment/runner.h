@@ -90,7 +90,8 @@ struct Summary {
 void configureCameras(std::vector<sim::RobotSpec>& robots, const Settings& settings);
 // ... an agent's SLAM parameters (ORB features, re-anchoring after 5 s of LOST, the UAV's
 // height band from 1 m up and its coarser map) ...
-AgentSlamParams slamParams(const sim::RobotSpec& robot, const Settings& settings);
+// odometry: the noise of the agent's odometry (the world's), for the tracker's odometry fusion
+AgentSlamParams slamParams(const sim::RobotSpec& robot, const Settings& settings, const sim::OdometryNoise& odometry);
 // ... and the team with each agent's SLAM frame in the common frame (the first ground robot's
 // start pose), from the known initial poses. Throws ConfigError without a ground robot.
 std::vector<AgentSpec> teamOf(const std::vector<sim::RobotSpec>& robots, const std::string& world_file);

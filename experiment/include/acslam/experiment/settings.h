@@ -18,6 +18,7 @@ struct Settings {
   double control_rate = 20.0;      // Hz of the path follower
   double slam_rate = 5.0;          // Hz of SLAM on the 10 Hz camera
   int orb_features = 300;
+  bool odom_fusion = true;         // the tracker fuses each frame with the odometry (TrackerParams)
   double lawnmower_spacing = 2.0;  // m between the UAV's lines
   double uav_speed = 1.0;          // m/s
   double sample_period = 5.0;      // s between rows of timeseries.csv

@@ -45,6 +45,7 @@ struct Team {
   std::vector<sim::RobotSpec> robots;
   std::vector<AgentSpec> agents;
   std::string common_frame;  // <first ground robot>/map
+  sim::OdometryNoise odometry_noise;  // the world's, for the SLAM's odometry fusion
   std::size_t index(const std::string& name, const std::string& param) const;  // ConfigError naming param
 };
 Team loadTeam(const std::string& world_file);
