@@ -2,7 +2,7 @@
 """Short-range accuracy of the SLAM and of the odometry, from bench slam's trajectories.csv.
 
 For every agent the frames are cut into windows of --window frames (5 = 1 s at 5 Hz). For each
-window whose frames were all tracked OK, the motion from its first to its last frame is taken in
+window whose frames the twin without loop closure tracked OK (no_lc_state), the motion from its first to its last frame is taken in
 the first frame's base frame, for the SLAM without loop closure (no_lc_*, so that no closure
 jumps inside a window), for the odometry (odom_*) and for the truth (true_*). The script prints
 the mean translation error (m) and rotation error (rad) of the SLAM's and the odometry's window
@@ -47,7 +47,7 @@ def main(argv):
             rows = list(csv.DictReader(f))
     except OSError as e:
         sys.exit(f"slam_windows.py: {path}: {e.strerror}")
-    need = ["agent", "state", "no_lc_x", "no_lc_y", "no_lc_yaw", "true_x", "true_y", "true_yaw", "odom_x", "odom_y", "odom_yaw"]
+    need = ["agent", "no_lc_state", "no_lc_x", "no_lc_y", "no_lc_yaw", "true_x", "true_y", "true_yaw", "odom_x", "odom_y", "odom_yaw"]
     if not rows or any(k not in rows[0] for k in need):
         sys.exit(f"slam_windows.py: {path}: not a bench slam trajectories.csv (columns {', '.join(need)})")
     agents = {}
@@ -60,7 +60,7 @@ def main(argv):
         n, st, sr, ot, orr, dist = 0, 0.0, 0.0, 0.0, 0.0, 0.0
         for i in range(0, len(rs) - window, window):
             j = i + window
-            if any(rs[k]["state"] != "ok" for k in range(i, j + 1)):
+            if any(rs[k]["no_lc_state"] != "ok" for k in range(i, j + 1)):
                 continue
             truth = relative(pose(rs[i], "true"), pose(rs[j], "true"))
             e = errors(relative(pose(rs[i], "no_lc"), pose(rs[j], "no_lc")), truth)

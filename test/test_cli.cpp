@@ -206,7 +206,7 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   }
   std::ifstream tr(out + "/trajectories.csv");
   std::getline(tr, line);
-  EXPECT_EQ(line, "agent,t,state,x,y,yaw,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw");
+  EXPECT_EQ(line, "agent,t,state,x,y,yaw,no_lc_state,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw");
   long rows = 0;
   while (std::getline(tr, line)) ++rows;
   EXPECT_EQ(rows, 3 * 150);  // 5 Hz for 30 s, three agents
@@ -218,11 +218,12 @@ TEST(SimCli, SlamWindowsScriptOnAKnownTrajectory) {
   const std::string dir = makeTempDir();
   {
     std::ofstream f(dir + "/trajectories.csv");
-    f << "agent,t,state,x,y,yaw,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw\n";
+    f << "agent,t,state,x,y,yaw,no_lc_state,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw\n";
     for (int k = 0; k <= 15; ++k) {
       const double x = 0.1 * k;
-      f << "robot_0," << 0.2 * k << "," << (k == 12 ? "lost" : "ok") << ",0,0,0," << 1.1 * x << ",0,0," << x << ",0,0," << x
-        << ",0,0\n";
+      // the state that counts is the twin's (no_lc_state); the other LOST frame must not matter
+      f << "robot_0," << 0.2 * k << "," << (k == 3 ? "lost" : "ok") << ",0,0,0," << (k == 12 ? "lost" : "ok") << ","
+        << 1.1 * x << ",0,0," << x << ",0,0," << x << ",0,0\n";
     }
   }
   const auto r = runCommand("/usr/bin/python3 " + sourceDir() + "/scripts/slam_windows.py " + dir + "/trajectories.csv");

@@ -242,10 +242,14 @@ TEST(OpenCv, SameMapReusesTheResultChangedMapIsDetectedAgain) {
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx)
       if (one_cell.inBounds(c.x + dx, c.y + dy) && one_cell.at(c.x + dx, c.y + dy) < 0) one_cell.set(c.x + dx, c.y + dy, 0);
+  EXPECT_EQ(d->runs(), 1u);
   EXPECT_TRUE(same(d->detectOnMap(small), first));
+  EXPECT_EQ(d->runs(), 1u);  // the equal grid reused the result
   // each changed map gives what a fresh detector finds, and not the previous answer
+  std::size_t runs = 1;
   for (const GridMap* m : std::vector<const GridMap*>{&large, &moved, &one_cell, &small}) {
     const Frontiers again = d->detectOnMap(*m), fresh = opencv()->detectOnMap(*m);
+    EXPECT_EQ(d->runs(), ++runs);  // detected anew
     EXPECT_TRUE(same(again, fresh));
     if (m != &small) {
       EXPECT_FALSE(same(again, first));

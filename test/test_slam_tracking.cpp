@@ -338,6 +338,16 @@ TEST(OdometryFusion, IncrementInformationFollowsTheNoiseModelThroughTheCameraMou
   // vertical: the height sigma; rotation about the optical y axis (the base's vertical): yaw
   EXPECT_NEAR(cov(1, 1), 0.005 * 0.005, 1e-10);
   EXPECT_NEAR(cov(4, 4), 0.002 * 0.002, 1e-12);
+  // the lever arm's sign: pitch swings the camera forward, roll sideways
+  EXPECT_NEAR(cov(2, 3), -0.3 * 0.005 * 0.005, 1e-12);
+  EXPECT_NEAR(cov(0, 5), 0.3 * 0.005 * 0.005, 1e-12);
+  // forward while turning 0.5 rad: the sigmas are along the earlier heading, the perturbation in
+  // the later one (forward 0.16 m: 0.008 m along, 0.002 m across the earlier heading)
+  const Matrix6d arc = odometryIncrementInformation({0, 0, 0}, {0.16, 0, 0.5}, base_T_cam, noise).inverse();
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  EXPECT_NEAR(arc(2, 2), c * c * 0.008 * 0.008 + s * s * 0.002 * 0.002 + 0.09 * 0.005 * 0.005, 1e-10);
+  EXPECT_NEAR(arc(0, 0), s * s * 0.008 * 0.008 + c * c * 0.002 * 0.002 + 0.09 * 0.005 * 0.005, 1e-10);
+  EXPECT_NEAR(arc(4, 4), 0.01 * 0.01 * 0.5, 1e-12);
   // a turn of 1 rad in place: yaw sigma 0.01 rad
   const Matrix6d turn = odometryIncrementInformation({0, 0, 0}, {0, 0, 1.0}, base_T_cam, noise).inverse();
   EXPECT_NEAR(turn(4, 4), 0.01 * 0.01, 1e-12);
@@ -361,6 +371,8 @@ TEST(OdometryFusion, FusedTrackingDriftsLessThanVisualOrOdometryAlone) {
   shut.odom_fusion_gate = 0.0;  // every frame gated: the visual estimate alone
   Tracker fused(cameraOf(spec), params), visual(cameraOf(spec), params), gated(cameraOf(spec), shut);
   double gated_apart = 0;
+  long skipped_fused = -1, after_gap_fused = -1, resumed_fused = -1;
+  double gap_error[2] = {0, 0};  // the fused position's error before and after the gap
   OrbExtractor orb;
   AgentSlamParams::OdometryNoiseModel noise;
   noise.per_m = w->spec.odometry_noise.per_m;
@@ -368,14 +380,27 @@ TEST(OdometryFusion, FusedTrackingDriftsLessThanVisualOrOdometryAlone) {
   double se_fused = 0, se_visual = 0, se_odom = 0;
   long n = 0, frames = 0;
   bool have_last = false;
-  Pose2D last;
+  Pose2D last, fused_last;
   sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
     if (i != 0 || frames++ % 2) return;  // 5 Hz, as the experiment
     const Pose2D o = sim.odometry(0);
     const Eigen::Isometry3d odom_T_cam = basePose(o.x, o.y, o.yaw) * base_T_cam;
     const RgbdFrame rf = orb.extract(f.intensity, f.depth, cameraOf(spec), f.stamp);
     const Matrix6d info = have_last ? odometryIncrementInformation(last, o, base_T_cam, noise) : Matrix6d::Identity();
-    fused.track(rf, &odom_T_cam, have_last ? &info : nullptr);
+    if (n == 70) {  // one frame without odometry (tracked OK around it)
+      const long before = fused.fusedFrames();
+      fused.track(rf, nullptr);
+      skipped_fused = fused.fusedFrames() - before;
+    } else {
+      // after the gap the caller passes the increment from its last reading, two frames back:
+      // the tracker predicts from its pose at that reading, not from the gap frame's
+      const Matrix6d info_f = have_last ? odometryIncrementInformation(fused_last, o, base_T_cam, noise) : info;
+      const long before = fused.fusedFrames();
+      fused.track(rf, &odom_T_cam, have_last ? &info_f : nullptr);
+      if (n == 71) after_gap_fused = fused.fusedFrames() - before;
+      if (n == 72) resumed_fused = fused.fusedFrames() - before;
+      fused_last = o;
+    }
     visual.track(rf, &odom_T_cam);
     gated.track(rf, &odom_T_cam, have_last ? &info : nullptr);
     gated_apart = std::max(gated_apart, (gated.pose().translation() - visual.pose().translation()).norm());
@@ -384,6 +409,7 @@ TEST(OdometryFusion, FusedTrackingDriftsLessThanVisualOrOdometryAlone) {
     const sim::BodyState s = sim.truth(0);
     const Eigen::Vector3d truth = (basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam).translation();
     se_fused += (fused.pose().translation() - truth).head<2>().squaredNorm();
+    if (n == 69 || n == 71) gap_error[n == 71] = (fused.pose().translation() - truth).head<2>().norm();
     se_visual += (visual.pose().translation() - truth).head<2>().squaredNorm();
     se_odom += (odom_T_cam.translation() - truth).head<2>().squaredNorm();
     ++n;
@@ -414,6 +440,13 @@ TEST(OdometryFusion, FusedTrackingDriftsLessThanVisualOrOdometryAlone) {
   EXPECT_EQ(gated.fusedFrames(), 0);
   EXPECT_GT(gated.gatedFrames(), 100);
   EXPECT_EQ(gated_apart, 0.0);  // a closed gate is the visual-only tracker, frame for frame
+  // no fusion on the frame without odometry; the next frame fuses the two-frame increment from
+  // the frame before the gap, and tracking goes on
+  EXPECT_EQ(skipped_fused, 0);
+  EXPECT_EQ(after_gap_fused, 1);
+  EXPECT_EQ(resumed_fused, 1);
+  // the gap frame's motion is counted once: the error does not jump across the gap
+  EXPECT_LT(gap_error[1], gap_error[0] + 0.01) << gap_error[0] << " -> " << gap_error[1];
 }
 
 TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {

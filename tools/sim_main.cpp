@@ -626,10 +626,12 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     a.err_lc.push_back(std::hypot(e_lc.x - truth.translation().x(), e_lc.y - truth.translation().y()));
     a.err_nolc.push_back(std::hypot(e_no.x - truth.translation().x(), e_no.y - truth.translation().y()));
     a.truth_at[f.stamp] = {truth.translation().x(), truth.translation().y()};
-    const auto st = a.lc->tracker().state();
+    const auto name = [](acslam::SlamState st) {
+      return st == acslam::SlamState::Ok ? "ok" : st == acslam::SlamState::Lost ? "lost" : "init";
+    };
     char row[400];
-    std::snprintf(row, sizeof row, "%s,%.2f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", r.name.c_str(), f.stamp,
-                  st == acslam::SlamState::Ok ? "ok" : st == acslam::SlamState::Lost ? "lost" : "init", e_lc.x, e_lc.y, e_lc.yaw,
+    std::snprintf(row, sizeof row, "%s,%.2f,%s,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", r.name.c_str(),
+                  f.stamp, name(a.lc->tracker().state()), e_lc.x, e_lc.y, e_lc.yaw, name(a.nolc->tracker().state()),
                   e_no.x, e_no.y, e_no.yaw, truth.translation().x(), truth.translation().y(),
                   std::atan2(truth.linear()(1, 0), truth.linear()(0, 0)), odom.x, odom.y, odom.yaw);
     a.rows.push_back(row);
@@ -708,7 +710,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   // the agent's start frame; per keyframe: its final estimate (after every loop closure) and the truth
   std::ofstream traj(o.out + "/trajectories.csv"), kfcsv(o.out + "/keyframes.csv");
   if (!traj || !kfcsv) throw std::runtime_error("bench slam: cannot write " + o.out + "/trajectories.csv and keyframes.csv");
-  traj << "agent,t,state,x,y,yaw,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw\n";
+  traj << "agent,t,state,x,y,yaw,no_lc_state,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw\n";
   kfcsv << "agent,t,x,y,yaw,true_x,true_y\n" << std::fixed;
   for (std::size_t i = 0; i < sim.agents(); ++i) {
     auto rmse = [](const std::vector<double>& e) {

@@ -39,6 +39,7 @@ Frontiers OpenCvFrontierDetector::detectOnMap(const GridMap& map) const {
       m.data == map.data())
     return m.out;
   m.valid = false;  // (stays invalid if compute throws)
+  ++runs_;
   m.out = compute(map);
   m.w = map.width();
   m.h = map.height();
@@ -47,6 +48,11 @@ Frontiers OpenCvFrontierDetector::detectOnMap(const GridMap& map) const {
   m.data = map.data();
   m.valid = true;
   return m.out;
+}
+
+std::size_t OpenCvFrontierDetector::runs() const {
+  std::lock_guard<std::mutex> lock(memo_mutex_);
+  return runs_;
 }
 
 Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const {

@@ -72,11 +72,13 @@ std::size_t RrtFrontierDetector::nearestVertex(const std::vector<Point2D>& tree,
   }
   // hypot is within an ulp of the true distance, the squares within a few ulps of the true
   // squares: a vertex whose distance() can tie the least lies within 1e-12 relative of it
-  const double bound = least * (1.0 + 1e-12) + std::numeric_limits<double>::denorm_min();
+  // (the absolute slack covers squares that underflow into subnormals)
+  const double bound = least * (1.0 + 1e-12) + std::numeric_limits<double>::min();
   std::size_t nearest = 0;
   double best = std::numeric_limits<double>::infinity();
   bool any = false;
-  for (std::size_t i = 0; i < tree.size(); ++i) {
+  // an infinite or NaN least (overflow, non-finite coordinates): squares cannot rank, compare all
+  for (std::size_t i = 0; i < tree.size() && least < std::numeric_limits<double>::infinity(); ++i) {
     const double dx = tree[i].x - p.x, dy = tree[i].y - p.y;
     if (!(dx * dx + dy * dy <= bound)) continue;
     any = true;
@@ -87,7 +89,7 @@ std::size_t RrtFrontierDetector::nearestVertex(const std::vector<Point2D>& tree,
     }
   }
   if (any) return nearest;
-  for (std::size_t i = 0; i < tree.size(); ++i) {  // non-finite coordinates: compare them all
+  for (std::size_t i = 0; i < tree.size(); ++i) {
     const double d = distance(tree[i], p);
     if (d <= best) {
       best = d;

@@ -117,8 +117,9 @@ void SpanningTreeUtility::buildBlocks(const std::vector<PoseGraphView::MapPoint>
             -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
     for (std::size_t i = b; i < e; ++i) {
       const Eigen::Vector3d& q = points[i].position;
-      // a NaN coordinate makes the box cover everything: such a block is never skipped
-      if (!(q.x() == q.x()) || !(q.y() == q.y())) {
+      // a non-finite coordinate makes the box cover everything: such a block is never skipped
+      // (a NaN z projects to NaN, which the exact tests keep)
+      if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) {
         box = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
         break;
@@ -228,7 +229,9 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
       const double cx2 = D * (fwd_x + b * right_x), cy2 = D * (fwd_y + b * right_y);
       constexpr double kMargin = 1e-3, kPreMargin = 1e-6;
       const bool lateral = cam.fx > 0 && std::isfinite(a) && std::isfinite(b);
-      const bool wedge = std::isfinite(cx1) && std::isfinite(cy1) && std::isfinite(cx2) && std::isfinite(cy2);
+      // (a non-finite camera height makes every projection NaN, which the exact tests keep: only
+      // the +-max_depth box may cull then)
+      const bool wedge = std::isfinite(cx1) && std::isfinite(cy1) && std::isfinite(cx2) && std::isfinite(cy2) && std::isfinite(cam_z);
       const double lo_x = t.x() + (wedge ? std::max(-D, std::min({0.0, cx1, cx2})) : -D) - kMargin;
       const double hi_x = t.x() + (wedge ? std::min(D, std::max({0.0, cx1, cx2})) : D) + kMargin;
       const double lo_y = t.y() + (wedge ? std::max(-D, std::min({0.0, cy1, cy2})) : -D) - kMargin;
@@ -247,8 +250,9 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
           // (culling only) cheap planar pre-tests of the depth and the image column below, with
           // a margin so that they only drop points the exact tests drop too
           const double zq = fwd_x * d.x() + fwd_y * d.y(), xq = right_x * d.x() + right_y * d.y();
-          if (blocks && (zq <= 1e-6 - kPreMargin || zq > D + kPreMargin)) continue;
-          if (blocks && lateral && (xq < a * zq - kPreMargin * (1.0 + std::fabs(a)) || xq > b * zq + kPreMargin * (1.0 + std::fabs(b)))) continue;
+          const bool pre = blocks && std::isfinite(d.z());  // a NaN z: the exact tests keep the point
+          if (pre && (zq <= 1e-6 - kPreMargin || zq > D + kPreMargin)) continue;
+          if (pre && lateral && (xq < a * zq - kPreMargin * (1.0 + std::fabs(a)) || xq > b * zq + kPreMargin * (1.0 + std::fabs(b)))) continue;
           const Eigen::Vector3d pc = R.transpose() * d;
           const double z = pc.z();
           if (z <= 1e-6 || z > max_depth_) continue;

@@ -49,7 +49,11 @@ Matrix6d odometryIncrementInformation(const Pose2D& from, const Pose2D& to, cons
   Eigen::Matrix<double, 6, 1> sd;
   sd << std::max(n.min_m, n.per_m * std::sqrt(std::fabs(dx))), std::max(n.min_m, n.per_m * std::sqrt(std::fabs(dy))),
       n.planar_m, n.planar_rad, n.planar_rad, std::max(n.min_rad, n.per_rad * std::sqrt(std::fabs(dyaw)));
-  const Matrix6d cov_base = sd.cwiseProduct(sd).asDiagonal();
+  Matrix6d cov_base = sd.cwiseProduct(sd).asDiagonal();
+  // the sigmas are along the earlier base's axes; a right perturbation of the increment is in
+  // the later base's: rotate the planar translation block by -dyaw
+  const Eigen::Matrix2d Rz = Eigen::Rotation2Dd(dyaw).toRotationMatrix();
+  cov_base.topLeftCorner<2, 2>() = Rz.transpose() * cov_base.topLeftCorner<2, 2>() * Rz;
   // base perturbation e -> camera perturbation Ad(base_T_camera^-1) e
   const Eigen::Isometry3d X = base_T_camera.inverse();
   const Eigen::Matrix3d R = X.linear();
@@ -75,7 +79,7 @@ TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double
     if (have_info) odom_info = odometryIncrementInformation(last_odom_base_, *odom_base, base_T_camera_, params_.odometry);
     last_odom_base_ = *odom_base;
     have_last_odom_ = true;
-  }
+  }  // (a frame without odometry keeps the last reading: the next increment spans both frames, as the tracker's)
   const TrackResult r = tracker_.track(f, odom_base ? &odom_T_cam : nullptr, have_info ? &odom_info : nullptr);
   timing_.tracking_s += since(t0);
   ++timing_.frames;

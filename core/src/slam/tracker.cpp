@@ -118,9 +118,12 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
   TrackResult r;
   // Prediction from odometry (or constant position).
   Eigen::Isometry3d predicted = world_T_camera_;
+  // The odometry increment runs from the last frame that had odometry: the prediction starts
+  // from that frame's pose (after a frame without odometry, not from the newer pose, whose
+  // motion the increment already holds), and the caller's increment information spans the same.
   const bool fuse = params_.odom_fusion && odom && odom_info && have_odom_;
   if (odom) {
-    if (have_odom_) predicted = world_T_camera_ * (last_odom_.inverse() * *odom);
+    if (have_odom_) predicted = pose_at_odom_ * (last_odom_.inverse() * *odom);
     else predicted = *odom;  // the world frame is the odometry frame
     last_odom_ = *odom;
     have_odom_ = true;
@@ -136,6 +139,7 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
     }
     r.state = state_;
     r.world_T_camera = world_T_camera_;
+    if (odom) pose_at_odom_ = world_T_camera_;
     return r;
   }
 
@@ -199,6 +203,7 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
       }
       r.state = state_;
       r.world_T_camera = world_T_camera_;
+      if (odom) pose_at_odom_ = world_T_camera_;
       return r;
     }
     have_previous_ = false;
@@ -260,6 +265,7 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
   }
   r.state = state_;
   r.world_T_camera = world_T_camera_;
+  if (odom) pose_at_odom_ = world_T_camera_;
   return r;
 }
 

@@ -145,6 +145,7 @@ class Tracker {
   Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_odom_ = Eigen::Isometry3d::Identity();
   bool have_odom_ = false;
+  Eigen::Isometry3d pose_at_odom_ = Eigen::Isometry3d::Identity();  // world_T_camera_ of the last frame with odometry
   long fused_frames_ = 0, gated_frames_ = 0;
   std::vector<Keyframe> keyframes_;
   std::vector<PoseGraphEdge> edges_;

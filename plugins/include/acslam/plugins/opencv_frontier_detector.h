@@ -18,6 +18,8 @@ class OpenCvFrontierDetector : public FrontierDetector {
   // previous one (geometry and every cell) gets the previous result without running again: the
   // robots of a team detect on the same merged map in each decision cycle.
   Frontiers detectOnMap(const GridMap& map) const;
+  // how many times the detection ran (calls minus reused results; for tests)
+  std::size_t runs() const;
 
  protected:
   void onInitialize() override;
@@ -40,6 +42,7 @@ class OpenCvFrontierDetector : public FrontierDetector {
   };
   mutable std::mutex memo_mutex_;
   mutable Memo memo_;
+  mutable std::size_t runs_ = 0;
 };
 
 }  // namespace acslam
