@@ -25,6 +25,25 @@ Eigen::Isometry3d basePose(double x, double y, double yaw) { return sim::planarI
 
 double angleDeg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI; }
 
+// One lap of corridor_loop (28 m) for robot 0, by a pure-pursuit script on the true pose (the
+// test's driver, not the SLAM); false if it did not finish within 120 s.
+bool driveCorridorLap(sim::Simulator& sim) {
+  const std::vector<Point2D> route = {{9.15, 0.85}, {9.15, 6.15}, {0.85, 6.15}, {0.85, 0.85}, {4.0, 0.85}};
+  std::size_t next = 0;
+  for (int k = 0; k < 12000 && next < route.size(); ++k) {
+    const sim::BodyState s = sim.truth(0);
+    const double dx = route[next].x - s.x, dy = route[next].y - s.y;
+    if (std::hypot(dx, dy) < 0.15) {
+      ++next;
+      continue;
+    }
+    const double err = std::remainder(std::atan2(dy, dx) - s.yaw, 2 * M_PI);
+    sim.setCommand(0, std::fabs(err) < 0.3 ? 0.4 : 0.05, std::clamp(2.0 * err, -1.0, 1.0));
+    sim.step();
+  }
+  return next == route.size();
+}
+
 }  // namespace
 
 TEST(PoseEstimation, KabschAndRansacOnAKnownTransform) {
@@ -298,20 +317,7 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
     const sim::BodyState s = sim.truth(0);
     truth_cam = basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam;
   });
-  const std::vector<Point2D> route = {{9.15, 0.85}, {9.15, 6.15}, {0.85, 6.15}, {0.85, 0.85}, {4.0, 0.85}};
-  std::size_t next = 0;
-  for (int k = 0; k < 12000 && next < route.size(); ++k) {
-    const sim::BodyState s = sim.truth(0);
-    const double dx = route[next].x - s.x, dy = route[next].y - s.y;
-    if (std::hypot(dx, dy) < 0.15) {
-      ++next;
-      continue;
-    }
-    const double err = std::remainder(std::atan2(dy, dx) - s.yaw, 2 * M_PI);
-    sim.setCommand(0, std::fabs(err) < 0.3 ? 0.4 : 0.05, std::clamp(2.0 * err, -1.0, 1.0));
-    sim.step();
-  }
-  ASSERT_EQ(next, route.size()) << "the script did not finish the lap";
+  ASSERT_TRUE(driveCorridorLap(sim)) << "the script did not finish the lap";
   const double e_lc = (lc.pose().translation() - truth_cam.translation()).norm();
   const double e_nolc = (nolc.pose().translation() - truth_cam.translation()).norm();
   EXPECT_GE(lc.loopClosures(), 1);
@@ -414,20 +420,7 @@ TEST(OdometryFusion, FusedTrackingDriftsLessThanVisualOrOdometryAlone) {
     se_odom += (odom_T_cam.translation() - truth).head<2>().squaredNorm();
     ++n;
   });
-  const std::vector<Point2D> route = {{9.15, 0.85}, {9.15, 6.15}, {0.85, 6.15}, {0.85, 0.85}, {4.0, 0.85}};
-  std::size_t next = 0;
-  for (int k = 0; k < 12000 && next < route.size(); ++k) {
-    const sim::BodyState s = sim.truth(0);
-    const double dx = route[next].x - s.x, dy = route[next].y - s.y;
-    if (std::hypot(dx, dy) < 0.15) {
-      ++next;
-      continue;
-    }
-    const double err = std::remainder(std::atan2(dy, dx) - s.yaw, 2 * M_PI);
-    sim.setCommand(0, std::fabs(err) < 0.3 ? 0.4 : 0.05, std::clamp(2.0 * err, -1.0, 1.0));
-    sim.step();
-  }
-  ASSERT_EQ(next, route.size()) << "the script did not finish the lap";
+  ASSERT_TRUE(driveCorridorLap(sim)) << "the script did not finish the lap";
   ASSERT_GT(n, 100);
   const double r_fused = std::sqrt(se_fused / n), r_visual = std::sqrt(se_visual / n), r_odom = std::sqrt(se_odom / n);
   RecordProperty("rmse_fused_mm", static_cast<int>(1000 * r_fused));

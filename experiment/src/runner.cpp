@@ -388,7 +388,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
           if (team[i].is_uav) continue;
           const auto& r = executor.record(i);
           const SlamState ss = slam[i]->tracker().state();
-          csv << "," << toString(r.mode) << "," << (ss == SlamState::Ok ? "ok" : ss == SlamState::Lost ? "lost" : "init") << ","
+          csv << "," << toString(r.mode) << "," << csvName(ss) << ","
               << r.relocalizations << "," << slam[i]->tracker().lostEvents() << ","
               << std::setprecision(8) << slam[i]->dOptimality() << std::setprecision(2);
           const auto truth = simulator.truth(i);

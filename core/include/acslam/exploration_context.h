@@ -16,6 +16,8 @@ namespace acslam {
 
 // Tracking state in the ORB-SLAM2 sense.
 enum class SlamState { NotInitialized, Ok, Lost };
+// "init", "ok", "lost": the states' names in CSV files
+inline const char* csvName(SlamState s) { return s == SlamState::Ok ? "ok" : s == SlamState::Lost ? "lost" : "init"; }
 
 // A view of one robot's SLAM pose graph (keyframes, edges with 6x6 information, map points),
 // which the spanning-tree utility (MEXP) and the recovery policies read.

@@ -124,20 +124,18 @@ std::size_t AgentSlam::updateGrid() {
   return n;
 }
 
-Pose2D AgentSlam::basePose() const {
-  const Eigen::Isometry3d b = tracker_.pose() * base_T_camera_.inverse();
+Pose2D AgentSlam::baseOf(const Eigen::Isometry3d& world_T_camera) const {
+  const Eigen::Isometry3d b = world_T_camera * base_T_camera_.inverse();
   const Eigen::Vector3d x = b.linear().col(0);
   return {b.translation().x(), b.translation().y(), std::atan2(x.y(), x.x())};
 }
 
+Pose2D AgentSlam::basePose() const { return baseOf(tracker_.pose()); }
+
 std::vector<std::pair<double, Pose2D>> AgentSlam::keyframeBasePoses() const {
   std::vector<std::pair<double, Pose2D>> out;
   out.reserve(tracker_.keyframes().size());
-  for (const Keyframe& k : tracker_.keyframes()) {
-    const Eigen::Isometry3d b = k.world_T_camera * base_T_camera_.inverse();
-    const Eigen::Vector3d x = b.linear().col(0);
-    out.push_back({k.stamp, {b.translation().x(), b.translation().y(), std::atan2(x.y(), x.x())}});
-  }
+  for (const Keyframe& k : tracker_.keyframes()) out.push_back({k.stamp, baseOf(k.world_T_camera)});
   return out;
 }
 

@@ -76,6 +76,7 @@ class AgentSlam {
 
  private:
   void insertKeyframe(const Keyframe& k, bool lazy = false);
+  Pose2D baseOf(const Eigen::Isometry3d& world_T_camera) const;  // planar base pose of a camera pose
 
   PinholeCamera camera_;
   Eigen::Isometry3d base_T_camera_;
