@@ -111,7 +111,7 @@ target_link_libraries(acslam_sim acslam_core ${ODE_LIBRARIES} ${OpenCV_LIBS})
 
 add_executable(acslam_sim_cli tools/sim_main.cpp)
 target_compile_options(acslam_sim_cli PRIVATE ${ACSLAM_WARNINGS})
-target_link_libraries(acslam_sim_cli acslam_sim)
+target_link_libraries(acslam_sim_cli acslam_experiment acslam_sim)
 
 # --- plugins: algorithms in one plain library, pluginlib registration in thin glue libraries
 # (one per interface; names must match plugin_descriptions/*.xml) -----------------------------

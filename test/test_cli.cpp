@@ -210,6 +210,13 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   long rows = 0;
   while (std::getline(tr, line)) ++rows;
   EXPECT_EQ(rows, 3 * 150);  // 5 Hz for 30 s, three agents
+  for (const char* bad : {"--odom-fusion-gate x", "--odom-fusion-gate -1", "--odom-fusion-gate"}) {
+    const auto e = runCommand(sim + " bench-slam --world " + sourceDir() + "/worlds/house.yaml --duration 1 --out " + out +
+                              " " + bad);
+    EXPECT_EQ(e.exit_code, 2) << bad << "\n" << e.out;
+    EXPECT_TRUE(has(e.out, "--odom-fusion-gate")) << bad << "\n" << e.out;
+    EXPECT_EQ(lines(e.out), 1u) << bad << "\n" << e.out;
+  }
 }
 
 // scripts/slam_windows.py on a hand-made trajectories.csv: the SLAM overestimates a straight

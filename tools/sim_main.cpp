@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -30,6 +31,7 @@
 #include "acslam/sim/world_generator.h"
 #include "acslam/fs_utils.h"
 #include "acslam/slam/agent_slam.h"
+#include "acslam/experiment/runner.h"
 
 namespace {
 
@@ -559,11 +561,19 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
 int cmdBenchSlam(const std::vector<std::string>& args) {
   std::string route_file;
   bool fusion = true;
+  double gate = std::numeric_limits<double>::infinity();
   std::vector<std::string> rest;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
     else if (args[i] == "--no-odom-fusion") fusion = false;
-    else rest.push_back(args[i]);
+    else if (args[i] == "--odom-fusion-gate") {
+      if (i + 1 >= args.size()) throw UsageError("--odom-fusion-gate needs a value (squared Mahalanobis distance)");
+      const std::string v = args[++i];
+      char* end = nullptr;
+      gate = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(gate >= 0))
+        throw UsageError("--odom-fusion-gate '" + v + "': must be a number >= 0 (e.g. 22.46, chi-square 0.999 for 6 dof)");
+    } else rest.push_back(args[i]);
   }
   RunOptions o = parseRun(rest, true);
   acslam::makeDirectories(o.out, "--out");  // before the run: an unwritable folder fails now
@@ -590,20 +600,11 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::vector<Agent> agents(sim.agents());
   for (std::size_t i = 0; i < sim.agents(); ++i) {
     const auto& r = sim.robot(i);
-    acslam::AgentSlamParams p;
-    p.orb.features = 300;
-    p.tracker.reanchor_after_frames = 25;  // 5 s of LOST at 5 Hz
-    p.odometry.per_m = world->spec.odometry_noise.per_m;  // the odometry fusion's noise model
-    p.odometry.per_rad = world->spec.odometry_noise.per_rad;
-    p.tracker.odom_fusion = fusion;
-    if (r.type == AgentType::Uav) {
-      // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude
-      p.mapper.z_min = 1.0 - r.altitude;
-      p.mapper.z_max = 100.0 - r.altitude;
-      p.mapper.max_range = 8.0;
-      p.mapper.resolution = 0.10;  // as the authors' octomap_server; the UAV's rays are long
-      p.tracker.kf_translation = acslam::sim::uavKeyframeTranslation(r);
-    }
+    // the experiment's SLAM parameters (5 Hz, 300 ORB features, the UAV's band and map)
+    acslam::experiment::Settings settings;
+    settings.odom_fusion = fusion;
+    acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
+    p.tracker.odom_fusion_gate = gate;
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;
@@ -626,12 +627,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     a.err_lc.push_back(std::hypot(e_lc.x - truth.translation().x(), e_lc.y - truth.translation().y()));
     a.err_nolc.push_back(std::hypot(e_no.x - truth.translation().x(), e_no.y - truth.translation().y()));
     a.truth_at[f.stamp] = {truth.translation().x(), truth.translation().y()};
-    const auto name = [](acslam::SlamState st) {
-      return st == acslam::SlamState::Ok ? "ok" : st == acslam::SlamState::Lost ? "lost" : "init";
-    };
     char row[400];
     std::snprintf(row, sizeof row, "%s,%.2f,%s,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", r.name.c_str(),
-                  f.stamp, name(a.lc->tracker().state()), e_lc.x, e_lc.y, e_lc.yaw, name(a.nolc->tracker().state()),
+                  f.stamp, acslam::csvName(a.lc->tracker().state()), e_lc.x, e_lc.y, e_lc.yaw, acslam::csvName(a.nolc->tracker().state()),
                   e_no.x, e_no.y, e_no.yaw, truth.translation().x(), truth.translation().y(),
                   std::atan2(truth.linear()(1, 0), truth.linear()(0, 0)), odom.x, odom.y, odom.yaw);
     a.rows.push_back(row);
@@ -784,7 +782,6 @@ int main(int argc, char** argv) {
     if (cmd == "bench") return cmdBench(args);
     if (cmd == "bench-orb") return cmdBenchOrb(args);
     if (cmd == "bench-slam") {
-      acslam::makeDirectories("results/bench_slam");
       std::vector<std::string> a = args;
       bool has_out = false;
       for (const auto& x : a) has_out |= x == "--out";

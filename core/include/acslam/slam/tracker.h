@@ -75,7 +75,8 @@ struct TrackerParams {
   // fail the plausibility test (max_jump), and a chi-square gate needs calibrated informations.
   // With the RANSAC's, chi-square's 0.999 quantile for 6 degrees of freedom (22.46) dropped 2 %
   // of the ground robots' frames and 22 % of the UAV's on bench slam's tour and raised robot_1's
-  // ATE from 0.11 to 0.37 m (the frames where the visual estimate is worst are the ones gated).
+  // ATE from 0.11 to 0.37 m (the frames where the visual estimate is worst are the ones gated;
+  // `bench slam --odom-fusion-gate 22.46`).
   bool odom_fusion = true;
   double visual_information_scale = 1.0;
   double odom_fusion_gate = std::numeric_limits<double>::infinity();
