@@ -1,6 +1,8 @@
 // Pose-graph optimisation on hand-made graphs: exact measurements from a perturbed start, a
 // drifting loop closed by one edge, and marginal covariances of chains.
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "acslam/slam/pose_graph.h"
 #include "test_helpers.h"
@@ -71,4 +73,97 @@ TEST(PoseGraph, MarginalCovarianceOfAChain) {
   EXPECT_TRUE(g.marginalCovariance(0).isZero());
   // the D-optimality of that covariance grows along the chain
   EXPECT_LT(dOptimality(g.marginalCovariance(1)), dOptimality(g.marginalCovariance(2)));
+}
+
+namespace {
+
+Eigen::Isometry3d randomPose(std::mt19937& rng, double t_scale, double max_angle) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+  axis.normalize();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(max_angle * std::fabs(u(rng)), axis).toRotationMatrix();
+  T.translation() = t_scale * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  return T;
+}
+
+// central differences of edgeError over retract() of either pose, the plain way
+void numericJacobians(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj, const Eigen::Isometry3d& Z, Matrix6d* Ji,
+                      Matrix6d* Jj) {
+  const double h = 1e-6;
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+    d(k) = h;
+    Ji->col(k) = (PoseGraph::edgeError(PoseGraph::retract(Ti, d), Tj, Z) - PoseGraph::edgeError(PoseGraph::retract(Ti, -d), Tj, Z)) / (2 * h);
+    Jj->col(k) = (PoseGraph::edgeError(Ti, PoseGraph::retract(Tj, d), Z) - PoseGraph::edgeError(Ti, PoseGraph::retract(Tj, -d), Z)) / (2 * h);
+  }
+}
+
+}  // namespace
+
+TEST(PoseGraph, AnalyticJacobiansMatchCentralDifferences) {
+  std::mt19937 rng(7);
+  int checked = 0;
+  // residual rotations from tiny (the series branch) to 3 rad (near the log's singularity at pi)
+  for (const double residual_angle : {1e-9, 1e-5, 0.01, 0.3, 1.5, 2.5, 3.0}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Eigen::Isometry3d Ti = randomPose(rng, 5.0, M_PI), Tj = randomPose(rng, 5.0, M_PI);
+      // Z such that the residual E = Z^-1 Ti^-1 Tj has the wanted angle
+      const Eigen::Isometry3d E = randomPose(rng, 0.5, 0.0) * Eigen::Isometry3d(Eigen::AngleAxisd(
+                                                                 residual_angle, randomPose(rng, 0, 1).linear().col(0)));
+      const Eigen::Isometry3d Z = Ti.inverse() * Tj * E.inverse();
+      Matrix6d Ai, Aj, Ni, Nj;
+      PoseGraph::edgeJacobians(Ti, Tj, Z, &Ai, &Aj);
+      numericJacobians(Ti, Tj, Z, &Ni, &Nj);
+      EXPECT_LT((Ai - Ni).cwiseAbs().maxCoeff(), 1e-5) << "angle " << residual_angle << "\n" << Ai << "\n\n" << Ni;
+      EXPECT_LT((Aj - Nj).cwiseAbs().maxCoeff(), 1e-5) << "angle " << residual_angle << "\n" << Aj << "\n\n" << Nj;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 140);
+}
+
+TEST(PoseGraph, OptimumOfANoisy3DGraphIsStationary) {
+  // 30 nodes on a 3D random walk with noisy odometry and a few noisy loop closures: after the
+  // optimisation the gradient of chi2 (by central differences over every node's increment)
+  // vanishes, which it would not if the linearisation were wrong
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  auto noisy = [&](const Eigen::Isometry3d& T) {
+    Eigen::Matrix<double, 6, 1> d;
+    for (int k = 0; k < 6; ++k) d(k) = noise(rng);
+    return PoseGraph::retract(T, d);
+  };
+  std::vector<Eigen::Isometry3d> truth = {Eigen::Isometry3d::Identity()};
+  for (int i = 1; i < 30; ++i) truth.push_back(truth.back() * randomPose(rng, 0.5, 0.4));
+  PoseGraph g;
+  Eigen::Isometry3d cur = truth[0];
+  g.addNode(cur);
+  Matrix6d info = Matrix6d::Identity() * 2500;
+  for (int i = 1; i < 30; ++i) {
+    const Eigen::Isometry3d z = noisy(truth[static_cast<std::size_t>(i - 1)].inverse() * truth[static_cast<std::size_t>(i)]);
+    cur = cur * z;
+    g.addNode(cur);
+    g.addEdge({i - 1, i, z, info, false});
+  }
+  for (const auto& [a, b] : {std::make_pair(0, 29), std::make_pair(5, 20), std::make_pair(10, 27)})
+    g.addEdge({a, b, noisy(truth[static_cast<std::size_t>(a)].inverse() * truth[static_cast<std::size_t>(b)]), info * 4, true});
+  const double before = g.chi2();
+  const double after = g.optimize(50);
+  EXPECT_LT(after, 0.5 * before);
+  double max_grad = 0;
+  const double h = 1e-6;
+  for (int i = 1; i < 30; ++i)
+    for (int k = 0; k < 6; ++k) {
+      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+      d(k) = h;
+      PoseGraph p = g, m = g;
+      p.setNode(i, PoseGraph::retract(g.nodes()[static_cast<std::size_t>(i)], d));
+      m.setNode(i, PoseGraph::retract(g.nodes()[static_cast<std::size_t>(i)], -d));
+      max_grad = std::max(max_grad, std::fabs(p.chi2() - m.chi2()) / (2 * h));
+    }
+  // the gradient at the start is of the order of chi2 / 0.02 (thousands); at the optimum it is
+  // limited by the convergence test
+  EXPECT_LT(max_grad, 1e-2) << "chi2 " << before << " -> " << after;
+  RecordProperty("max_gradient_x1e6", static_cast<int>(1e6 * max_grad));
 }

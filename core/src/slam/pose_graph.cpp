@@ -1,8 +1,10 @@
 #include "acslam/slam/pose_graph.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -31,37 +33,145 @@ Vec6 errorOf(const Eigen::Isometry3d& E) {
   return e;
 }
 
-constexpr double kStep = 1e-6;  // central differences
-
-// increment(+-kStep along axis k) at [2k] and [2k + 1]: the same for every edge and iteration
-const std::array<Eigen::Isometry3d, 12>& stepIncrements() {
-  static const std::array<Eigen::Isometry3d, 12> steps = [] {
-    std::array<Eigen::Isometry3d, 12> s;
-    for (int k = 0; k < 6; ++k) {
-      Vec6 d = Vec6::Zero();
-      d(k) = kStep;
-      s[static_cast<std::size_t>(2 * k)] = increment(d);
-      s[static_cast<std::size_t>(2 * k + 1)] = increment(-d);
-    }
-    return s;
-  }();
-  return steps;
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
 }
 
-// Central differences of edgeError over retract() of either pose. The products are grouped as
-// edgeError groups them ((Z^-1 * Ti^-1) * Tj), so the values are the ones the plain calls give.
-void numericJacobians(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj, const Eigen::Isometry3d& Z, Mat66* Ji,
-                      Mat66* Jj) {
-  const auto& D = stepIncrements();
-  const Eigen::Isometry3d Zinv = Z.inverse();
-  const Eigen::Isometry3d ZinvTiinv = Zinv * Ti.inverse();
-  for (int k = 0; k < 6; ++k) {
-    const Eigen::Isometry3d& plus = D[static_cast<std::size_t>(2 * k)];
-    const Eigen::Isometry3d& minus = D[static_cast<std::size_t>(2 * k + 1)];
-    Ji->col(k) = (errorOf(Zinv * (Ti * plus).inverse() * Tj) - errorOf(Zinv * (Ti * minus).inverse() * Tj)) / (2 * kStep);
-    Jj->col(k) = (errorOf(ZinvTiinv * (Tj * plus)) - errorOf(ZinvTiinv * (Tj * minus))) / (2 * kStep);
+// The inverse right Jacobian of SO(3) at w: log(Exp(w) Exp(p)) = w + Jr^-1(w) p + O(p^2).
+//   Jr^-1(w) = I + W / 2 + (1 / a^2 - sin(a) / (2 a (1 - cos(a)))) W^2,  W = [w]x, a = |w|,
+// the coefficient written with sin / (1 - cos), finite up to a = pi, and by its series
+// 1/12 + a^2/720 near 0.
+Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w) {
+  const double a2 = w.squaredNorm();
+  double c;
+  if (a2 < 1e-8) {
+    c = 1.0 / 12.0 + a2 / 720.0;
+  } else {
+    const double a = std::sqrt(a2);
+    c = 1.0 / a2 - std::sin(a) / (2.0 * a * (1.0 - std::cos(a)));
   }
+  const Eigen::Matrix3d W = skew(w);
+  return Eigen::Matrix3d::Identity() + 0.5 * W + c * (W * W);
 }
+
+// The Gauss-Newton system over the free nodes (1..n-1), with its sparsity pattern built once
+// (it depends only on the edges): each linearisation writes the 6x6 blocks straight into the
+// matrix's values. Only the lower triangle is kept, as SimplicialLDLT<Lower> reads it.
+class System {
+ public:
+  System(std::size_t node_count, const std::vector<PoseGraph::Edge>& edges) {
+    n_ = static_cast<int>(node_count) - 1;
+    // the blocks (row block >= column block): every diagonal, and one per connected pair
+    std::vector<std::pair<int, int>> blocks;
+    blocks.reserve(static_cast<std::size_t>(n_) + edges.size());
+    for (int k = 0; k < n_; ++k) blocks.emplace_back(k, k);
+    for (const auto& e : edges) {
+      const int a = e.from - 1, c = e.to - 1;
+      if (a >= 0 && c >= 0 && a != c) blocks.emplace_back(std::max(a, c), std::min(a, c));
+    }
+    std::sort(blocks.begin(), blocks.end(), [](const auto& x, const auto& y) {
+      return x.second != y.second ? x.second < y.second : x.first < y.first;  // column-major
+    });
+    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(blocks.size() * 36);
+    for (const auto& [r, c] : blocks)
+      for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 6; ++i) trip.emplace_back(6 * r + i, 6 * c + j, 0.0);
+    H_.resize(6 * n_, 6 * n_);
+    H_.setFromTriplets(trip.begin(), trip.end());
+    H_.makeCompressed();
+    // per edge, the value offsets of its blocks (ii, jj, and the off-diagonal one)
+    edge_blocks_.reserve(edges.size());
+    for (const auto& e : edges) {
+      const int a = e.from - 1, c = e.to - 1;
+      EdgeBlocks eb;
+      eb.ii = a >= 0 ? offsets(a, a) : -1;
+      eb.jj = c >= 0 ? offsets(c, c) : -1;
+      eb.ij = a >= 0 && c >= 0 && a != c ? offsets(std::max(a, c), std::min(a, c)) : -1;
+      eb.from_is_row = a > c;
+      edge_blocks_.push_back(eb);
+    }
+    diag_.resize(static_cast<std::size_t>(6 * n_));
+    for (int k = 0; k < n_; ++k)
+      for (int i = 0; i < 6; ++i) diag_[static_cast<std::size_t>(6 * k + i)] = columnStart(6 * k + i, 6 * k) + i;
+  }
+
+  // H and b at the current estimate
+  void linearize(const std::vector<Eigen::Isometry3d>& nodes, const std::vector<PoseGraph::Edge>& edges) {
+    double* val = H_.valuePtr();
+    std::fill(val, val + H_.nonZeros(), 0.0);
+    b_ = Eigen::VectorXd::Zero(6 * n_);
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+      const PoseGraph::Edge& e = edges[k];
+      const Eigen::Isometry3d& Ti = nodes[static_cast<std::size_t>(e.from)];
+      const Eigen::Isometry3d& Tj = nodes[static_cast<std::size_t>(e.to)];
+      Mat66 Ji, Jj;
+      PoseGraph::edgeJacobians(Ti, Tj, e.measurement, &Ji, &Jj);
+      const Vec6 r = PoseGraph::edgeError(Ti, Tj, e.measurement);
+      const Vec6 Or = e.information * r;
+      const Eigen::Matrix<double, 6, 6> OJi = e.information * Ji, OJj = e.information * Jj;
+      const EdgeBlocks& eb = edge_blocks_[k];
+      if (eb.ii >= 0) {
+        b_.segment<6>(6 * (e.from - 1)) += Ji.transpose() * Or;
+        add(eb.ii, Ji.transpose() * OJi);
+      }
+      if (eb.jj >= 0) {
+        b_.segment<6>(6 * (e.to - 1)) += Jj.transpose() * Or;
+        add(eb.jj, Jj.transpose() * OJj);
+      }
+      if (eb.ij >= 0) add(eb.ij, eb.from_is_row ? Mat66(Ji.transpose() * OJj) : Mat66(Jj.transpose() * OJi));
+    }
+  }
+
+  const Eigen::SparseMatrix<double>& H() const { return H_; }
+  const Eigen::VectorXd& b() const { return b_; }
+  // H with lambda * (1 + H_kk) added to each diagonal entry (Levenberg-Marquardt)
+  void damped(double lambda, Eigen::SparseMatrix<double>* A) const {
+    *A = H_;
+    double* a = A->valuePtr();
+    const double* h = H_.valuePtr();
+    for (const int d : diag_) a[d] += lambda * (1.0 + h[d]);
+  }
+
+ private:
+  struct Offsets {
+    std::array<int, 6> col;  // value index of the block's first row in each of its columns
+  };
+  struct EdgeBlocks {
+    int ii = -1, jj = -1, ij = -1;  // into offsets_
+    bool from_is_row = false;       // the off-diagonal block is (from, to), else (to, from)
+  };
+
+  int columnStart(int col, int row) const {
+    const int* inner = H_.innerIndexPtr();
+    const int* p = std::lower_bound(inner + H_.outerIndexPtr()[col], inner + H_.outerIndexPtr()[col + 1], row);
+    return static_cast<int>(p - inner);
+  }
+  int offsets(int r, int c) {
+    Offsets o;
+    for (int j = 0; j < 6; ++j) o.col[static_cast<std::size_t>(j)] = columnStart(6 * c + j, 6 * r);
+    offsets_.push_back(o);
+    return static_cast<int>(offsets_.size()) - 1;
+  }
+  void add(int block, const Mat66& m) {
+    const Offsets& o = offsets_[static_cast<std::size_t>(block)];
+    double* val = H_.valuePtr();
+    for (int j = 0; j < 6; ++j) {
+      double* col = val + o.col[static_cast<std::size_t>(j)];
+      for (int i = 0; i < 6; ++i) col[i] += m(i, j);
+    }
+  }
+
+  int n_ = 0;
+  Eigen::SparseMatrix<double> H_;
+  Eigen::VectorXd b_;
+  std::vector<Offsets> offsets_;
+  std::vector<EdgeBlocks> edge_blocks_;
+  std::vector<int> diag_;
+};
 
 }  // namespace
 
@@ -76,6 +186,25 @@ Vec6 PoseGraph::edgeError(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& 
   return errorOf(Z.inverse() * Ti.inverse() * Tj);
 }
 
+void PoseGraph::edgeJacobians(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj, const Eigen::Isometry3d& Z,
+                              Matrix6d* Ji, Matrix6d* Jj) {
+  // A = Ti^-1 Tj, E = Z^-1 A, e = [t(E); log R(E)].
+  // Tj <- Tj D(p, w): E D = (R_E Exp(w), t_E + R_E p)             -> de_t/dp = R_E, de_r/dw = Jr^-1(e_r)
+  // Ti <- Ti D(p, w): Z^-1 D^-1 A, D^-1 A = (Exp(-w) R_A, Exp(-w) (t_A - p))
+  //   de_t/dp = -R_Z^T, de_t/dw = R_Z^T [t_A]x, R_E Exp(-R_A^T w)  -> de_r/dw = -Jr^-1(e_r) R_A^T
+  const Eigen::Isometry3d A = Ti.inverse() * Tj;
+  const Eigen::Isometry3d E = Z.inverse() * A;
+  const Eigen::Matrix3d RzT = Z.linear().transpose();
+  const Eigen::Matrix3d Jinv = rightJacobianInverse(errorOf(E).tail<3>());
+  Ji->setZero();
+  Jj->setZero();
+  Jj->topLeftCorner<3, 3>() = E.linear();
+  Jj->bottomRightCorner<3, 3>() = Jinv;
+  Ji->topLeftCorner<3, 3>() = -RzT;
+  Ji->topRightCorner<3, 3>() = RzT * skew(A.translation());
+  Ji->bottomRightCorner<3, 3>() = -Jinv * A.linear().transpose();
+}
+
 Eigen::Isometry3d PoseGraph::retract(const Eigen::Isometry3d& T, const Vec6& d) { return T * increment(d); }
 
 double PoseGraph::chi2() const {
@@ -87,52 +216,22 @@ double PoseGraph::chi2() const {
   return c;
 }
 
-namespace {
-// Builds H and b over the free nodes (1..n-1) at the current estimate.
-void buildSystem(const std::vector<Eigen::Isometry3d>& nodes, const std::vector<PoseGraph::Edge>& edges,
-                 Eigen::SparseMatrix<double>* H, Eigen::VectorXd* b) {
-  const int n = static_cast<int>(nodes.size()) - 1;
-  std::vector<Eigen::Triplet<double>> trip;
-  *b = Eigen::VectorXd::Zero(6 * n);
-  for (const auto& e : edges) {
-    Mat66 Ji, Jj;
-    numericJacobians(nodes[static_cast<std::size_t>(e.from)], nodes[static_cast<std::size_t>(e.to)], e.measurement, &Ji, &Jj);
-    const Vec6 r = PoseGraph::edgeError(nodes[static_cast<std::size_t>(e.from)], nodes[static_cast<std::size_t>(e.to)], e.measurement);
-    const int ids[2] = {e.from - 1, e.to - 1};
-    const Mat66* J[2] = {&Ji, &Jj};
-    for (int a = 0; a < 2; ++a) {
-      if (ids[a] < 0) continue;
-      b->segment<6>(6 * ids[a]) += J[a]->transpose() * e.information * r;
-      for (int c = 0; c < 2; ++c) {
-        if (ids[c] < 0) continue;
-        const Mat66 blk = J[a]->transpose() * e.information * *J[c];
-        for (int i = 0; i < 6; ++i)
-          for (int j = 0; j < 6; ++j) trip.emplace_back(6 * ids[a] + i, 6 * ids[c] + j, blk(i, j));
-      }
-    }
-  }
-  H->resize(6 * n, 6 * n);
-  H->setFromTriplets(trip.begin(), trip.end());
-}
-}  // namespace
-
 double PoseGraph::optimize(int iterations) {
   if (nodes_.size() < 2 || edges_.empty()) return chi2();
   double lambda = 1e-4;
   double current = chi2();
-  // The sparsity pattern depends only on the edges (and every free node has its diagonal
-  // block), so the fill-reducing ordering and symbolic factorisation are computed once per
-  // call instead of once per LM step: the same factors, a fraction of the cost on large graphs.
+  // The sparsity pattern depends only on the edges, so the system's layout, the fill-reducing
+  // ordering and the symbolic factorisation are computed once per call, not once per LM step.
+  System sys(nodes_.size(), edges_);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   bool analyzed = false;
+  Eigen::SparseMatrix<double> A;
+  std::vector<Eigen::Isometry3d> trial;
   for (int it = 0; it < iterations; ++it) {
-    Eigen::SparseMatrix<double> H;
-    Eigen::VectorXd b;
-    buildSystem(nodes_, edges_, &H, &b);
+    sys.linearize(nodes_, edges_);
     bool improved = false;
     for (int tries = 0; tries < 8 && !improved; ++tries) {
-      Eigen::SparseMatrix<double> A = H;
-      for (int k = 0; k < A.rows(); ++k) A.coeffRef(k, k) += lambda * (1.0 + H.coeff(k, k));
+      sys.damped(lambda, &A);
       if (!analyzed) {
         solver.analyzePattern(A);
         analyzed = true;
@@ -142,8 +241,8 @@ double PoseGraph::optimize(int iterations) {
         lambda *= 10;
         continue;
       }
-      const Eigen::VectorXd dx = solver.solve(-b);
-      std::vector<Eigen::Isometry3d> trial = nodes_;
+      const Eigen::VectorXd dx = solver.solve(-sys.b());
+      trial = nodes_;
       for (std::size_t i = 1; i < trial.size(); ++i) trial[i] = retract(trial[i], dx.segment<6>(6 * static_cast<int>(i - 1)));
       std::swap(trial, nodes_);
       const double c = chi2();
@@ -165,14 +264,13 @@ double PoseGraph::optimize(int iterations) {
 
 Matrix6d PoseGraph::marginalCovariance(int i) const {
   if (i <= 0 || static_cast<std::size_t>(i) >= nodes_.size()) return Matrix6d::Zero();
-  Eigen::SparseMatrix<double> H;
-  Eigen::VectorXd b;
-  buildSystem(nodes_, edges_, &H, &b);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
+  System sys(nodes_.size(), edges_);
+  sys.linearize(nodes_, edges_);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(sys.H());
   if (solver.info() != Eigen::Success) return Matrix6d::Constant(std::numeric_limits<double>::infinity());
   Matrix6d cov;
   for (int k = 0; k < 6; ++k) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(H.rows());
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(sys.H().rows());
     e(6 * (i - 1) + k) = 1.0;
     const Eigen::VectorXd x = solver.solve(e);
     cov.col(k) = x.segment<6>(6 * (i - 1));

@@ -2,7 +2,8 @@
 // (Eigen). The error of an edge (i -> j, measurement Z, information Omega) is
 //   e = [t(E); log(R(E))],  E = Z^-1 * T_i^-1 * T_j,
 // the increment of a node is a right perturbation T <- T * Exp([dt; dtheta]), and the
-// Jacobians are computed by central differences (6 x 12 per edge). Node 0 is held fixed.
+// Jacobians are analytic (edgeJacobians; they were central differences before, 24 evaluations
+// of the error per edge and linearisation, most of a loop closure's time). Node 0 is held fixed.
 #pragma once
 
 #include <vector>
@@ -39,6 +40,10 @@ class PoseGraph {
 
   static Eigen::Matrix<double, 6, 1> edgeError(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj,
                                                const Eigen::Isometry3d& Z);
+  // d edgeError / d(increment of Ti) and of Tj at zero, 6x6 each (rows [t; log R], columns
+  // [dt; dtheta] of the right perturbation retract() applies).
+  static void edgeJacobians(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj, const Eigen::Isometry3d& Z,
+                            Matrix6d* Ji, Matrix6d* Jj);
   static Eigen::Isometry3d retract(const Eigen::Isometry3d& T, const Eigen::Matrix<double, 6, 1>& d);
 
  private:
