@@ -131,6 +131,73 @@ TEST(MergeGrids, RelativePosesAndConflictRule) {
   EXPECT_EQ(mergeGrids({{&u, {}}, {&u, {}}}).at(0, 0), -1);
 }
 
+namespace {
+
+// mergeGrids as it was before its axis-aligned fast path: every output cell of every grid by
+// the incremental affine walk (the reference the fast path must equal bit for bit)
+GridMap mergeByWalk(const std::vector<GridInFrame>& grids) {
+  const GridMap shape = mergeGrids(grids);  // extent and resolution (not under test here)
+  GridMap out(shape.width(), shape.height(), shape.resolution(), shape.origin(), GridMap::kUnknown);
+  const double res = out.resolution(), x0 = out.origin().x, y0 = out.origin().y;
+  for (int y = 0; y < out.height(); ++y) {
+    const double Y = y0 + (y + 0.5) * res;
+    for (const auto& g : grids) {
+      const double c = std::cos(g.pose.yaw), s = std::sin(g.pose.yaw);
+      const Pose2D& o = g.map->origin();
+      const double oc = std::cos(o.yaw), os = std::sin(o.yaw), r = 1.0 / g.map->resolution();
+      const double gxX = c, gxY = s, gx0 = -c * g.pose.x - s * g.pose.y - o.x;
+      const double gyX = -s, gyY = c, gy0 = s * g.pose.x - c * g.pose.y - o.y;
+      const double ax = r * (oc * gxX + os * gyX), bx = r * (oc * gxY + os * gyY), cx = r * (oc * gx0 + os * gy0);
+      const double ay = r * (-os * gxX + oc * gyX), by = r * (-os * gxY + oc * gyY), cy = r * (-os * gx0 + oc * gy0);
+      double u = ax * (x0 + 0.5 * res) + bx * Y + cx, v = ay * (x0 + 0.5 * res) + by * Y + cy;
+      for (int x = 0; x < out.width(); ++x, u += ax * res, v += ay * res) {
+        const int cu = static_cast<int>(std::floor(u)), cv = static_cast<int>(std::floor(v));
+        if (cu < 0 || cv < 0 || cu >= g.map->width() || cv >= g.map->height()) continue;
+        const int8_t m = g.map->at(cu, cv);
+        if (m >= 65) out.set(x, y, GridMap::kOccupied);
+        else if (m >= 0 && out.at(x, y) != GridMap::kOccupied) out.set(x, y, GridMap::kFree);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(MergeGrids, AxisAlignedFastPathEqualsTheWalk) {
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> size(5, 60), value(0, 3);
+  const int8_t values[4] = {-1, 0, 30, 70};
+  const double res = 0.05;
+  int grids_checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<GridMap> maps;
+    std::vector<Pose2D> poses;
+    for (int k = 0; k < 3; ++k) {
+      // origins a whole number of cells apart, or a fraction of a cell: the cell centres then
+      // fall within 1e-7 of a cell boundary of the grid (the fast path hands those rows to the
+      // walk), within 2e-6 or 1e-4 of one (the fast path's), or on one (0.5); start poses
+      // like a world's
+      const double frac = std::vector<double>{0.0, 0.25, 0.5, 0.5 - 1e-7, 0.5 + 1e-7, 0.5 + 1e-4, 0.5 - 2e-6}
+          [static_cast<std::size_t>((trial + k) % 7)];
+      GridMap m(size(rng), size(rng), res, {(size(rng) - 30 + frac) * res, (size(rng) - 30) * res, 0.0}, -1);
+      for (int y = 0; y < m.height(); ++y)
+        for (int x = 0; x < m.width(); ++x) m.set(x, y, values[value(rng)]);
+      maps.push_back(std::move(m));
+      poses.push_back({std::vector<double>{2.1, 2.1, 4.0}[static_cast<std::size_t>(k)], 2.9 + 0.6 * k,
+                       trial % 5 == 4 && k == 2 ? 0.3 : 0.0});  // sometimes a rotated one
+    }
+    std::vector<GridInFrame> in;
+    for (int k = 0; k < 3; ++k) in.push_back({&maps[static_cast<std::size_t>(k)], poses[static_cast<std::size_t>(k)]});
+    const GridMap fast = mergeGrids(in), walk = mergeByWalk(in);
+    ASSERT_EQ(fast.width(), walk.width());
+    ASSERT_EQ(fast.height(), walk.height());
+    EXPECT_TRUE(fast.data() == walk.data()) << "trial " << trial;
+    grids_checked += 3;
+  }
+  EXPECT_EQ(grids_checked, 120);
+}
+
 TEST(DOptimality, HandComputedMatrices) {
   EXPECT_NEAR(dOptimality(Matrix6d::Identity()), 1.0, 1e-12);
   EXPECT_NEAR(dOptimality(2.0 * Matrix6d::Identity()), 2.0, 1e-12);

@@ -91,6 +91,27 @@ GridMap mergeGrids(const std::vector<GridInFrame>& grids, double resolution, int
       double u = a.ax * (x0 + 0.5 * res) + a.bx * Y + a.cx, v = a.ay * (x0 + 0.5 * res) + a.by * Y + a.cy;
       const double du = a.ax * res, dv = a.ay * res;
       int8_t* row = &data[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
+      // An axis-aligned grid of the target's resolution (every grid of a team whose start yaws
+      // are 0): along the row u grows by 1 per cell and v stays, so the cells are floor(u0) + x
+      // on row floor(v0), exactly what the walk below finds as long as neither is within 1e-6
+      // of a cell boundary (the walk's accumulated rounding is below 1e-9 over any row).
+      if (std::fabs(du - 1.0) < 1e-12 && std::fabs(dv) < 1e-12) {
+        const double fu = u - std::floor(u), fv = v - std::floor(v);
+        if (fu > 1e-6 && fu < 1.0 - 1e-6 && fv > 1e-6 && fv < 1.0 - 1e-6) {
+          const double cv = std::floor(v), cu0 = std::floor(u);
+          if (cv < 0 || cv >= mh) continue;
+          const int x_begin = static_cast<int>(std::min<double>(w, std::max(0.0, -cu0)));
+          const int x_end = static_cast<int>(std::max(0.0, std::min<double>(w, mw - cu0)));
+          if (x_begin >= x_end) continue;
+          const int8_t* src = &md[static_cast<std::size_t>(cv) * static_cast<std::size_t>(mw) + static_cast<std::size_t>(cu0 + x_begin)];
+          for (int x = x_begin; x < x_end; ++x, ++src) {
+            const int k = classify(*src, occupied_from);
+            if (k == 1) row[x] = GridMap::kOccupied;
+            else if (k == 0 && row[x] != GridMap::kOccupied) row[x] = GridMap::kFree;
+          }
+          continue;
+        }
+      }
       for (int x = 0; x < w; ++x, u += du, v += dv) {
         const int cu = static_cast<int>(std::floor(u)), cv = static_cast<int>(std::floor(v));
         if (cu < 0 || cv < 0 || cu >= mw || cv >= mh) continue;
