@@ -44,6 +44,36 @@ bool driveCorridorLap(sim::Simulator& sim) {
   return next == route.size();
 }
 
+// The pose-graph view built from scratch from the tracker's keyframes and edges (the
+// reference for AgentSlam::graphView, which keeps its view and rewrites it in place).
+PoseGraphView viewFromScratch(const Tracker& t) {
+  PoseGraphView v;
+  for (const Keyframe& k : t.keyframes()) {
+    v.nodes.push_back({k.id, k.world_T_camera.matrix()});
+    for (std::size_t j = 0; j < k.frame.points.size(); ++j)
+      if (k.frame.hasDepth(j)) v.points.push_back({k.world_T_camera * k.frame.points[j], {k.id}});
+  }
+  for (const auto& e : t.edges()) v.edges.push_back({e.from, e.to, e.type == PoseGraphEdge::Type::LoopClosure, e.information});
+  return v;
+}
+
+::testing::AssertionResult sameView(const PoseGraphView& a, const PoseGraphView& b) {
+  if (a.nodes.size() != b.nodes.size() || a.points.size() != b.points.size() || a.edges.size() != b.edges.size())
+    return ::testing::AssertionFailure() << "sizes " << a.nodes.size() << "/" << a.points.size() << "/" << a.edges.size()
+                                         << " vs " << b.nodes.size() << "/" << b.points.size() << "/" << b.edges.size();
+  for (std::size_t i = 0; i < a.nodes.size(); ++i)
+    if (a.nodes[i].id != b.nodes[i].id || a.nodes[i].pose != b.nodes[i].pose)
+      return ::testing::AssertionFailure() << "node " << i;
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    if (a.points[i].position != b.points[i].position || a.points[i].observed_by != b.points[i].observed_by)
+      return ::testing::AssertionFailure() << "point " << i;
+  for (std::size_t i = 0; i < a.edges.size(); ++i)
+    if (a.edges[i].from != b.edges[i].from || a.edges[i].to != b.edges[i].to ||
+        a.edges[i].loop_closure != b.edges[i].loop_closure || a.edges[i].information != b.edges[i].information)
+      return ::testing::AssertionFailure() << "edge " << i;
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace
 
 TEST(PoseEstimation, KabschAndRansacOnAKnownTransform) {
@@ -449,6 +479,8 @@ TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
   sim::Simulator sim(*w, {0.01, 3});
   const sim::RobotSpec& r = w->spec.robots[0];
   AgentSlam slam(sim::pinholeCamera(r.camera), sim::baseToCamera(r));
+  double last_view_check = -1e9;
+  int view_checks = 0, views_after_closure = 0;
   sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
     if (i != 0) return;
     const Pose2D o = sim.odometry(0);
@@ -458,6 +490,14 @@ TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
       std::vector<Matrix6d> infos;
       for (const auto& e : slam.tracker().edges()) infos.push_back(e.information);
       ASSERT_EQ(slam.dOptimality(), meanEdgeDOptimality(infos)) << slam.tracker().edges().size() << " edges";
+    }
+    // the view kept across frames (appended, rewritten in place after loop closures) is the
+    // view built from scratch; asked on some frames only, as the decision cycles ask
+    if (f.stamp - last_view_check >= 1.0) {
+      last_view_check = f.stamp;
+      ASSERT_TRUE(sameView(slam.graphView(), viewFromScratch(slam.tracker())));
+      ++view_checks;
+      views_after_closure += slam.tracker().loopClosures() > 0;
     }
   });
   auto spin = [&]() {
@@ -493,6 +533,7 @@ TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
   EXPECT_GT(q.ncc, 0.6);
   EXPECT_EQ(slam.tracker().state(), SlamState::Ok);
   EXPECT_GT(slam.tracker().loopClosures(), 0) << "the cache must have seen loop-closure edges";
+  EXPECT_GT(views_after_closure, 5) << view_checks << " view checks";
   RecordProperty("ssim_x1000", static_cast<int>(1000 * q.ssim));
   RecordProperty("mse_x1000", static_cast<int>(1000 * q.mse));
   RecordProperty("ncc_x1000", static_cast<int>(1000 * q.ncc));

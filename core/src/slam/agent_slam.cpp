@@ -162,17 +162,25 @@ Matrix6d AgentSlam::latestCovariance() const {
 const PoseGraphView& AgentSlam::graphView() const {
   const auto& kfs = tracker_.keyframes();
   if (kfs.size() == view_keyframes_ && tracker_.loopClosures() == view_loops_) return view_;
-  // without a new loop closure the keyframes already in the view have not moved: append
-  const bool append = tracker_.loopClosures() == view_loops_ && kfs.size() > view_keyframes_;
-  const std::size_t first = append ? view_keyframes_ : 0;
-  view_keyframes_ = kfs.size();
-  view_loops_ = tracker_.loopClosures();
-  if (!append) {
+  // The tracker only appends keyframes, and a keyframe's points never change in its camera
+  // frame; only a loop closure moves keyframes already in the view. Their nodes and points are
+  // then rewritten in place, in the order they were added, and the new keyframes appended: the
+  // view a full rebuild would give, without freeing and allocating every point again.
+  if (kfs.size() < view_keyframes_) {
     view_.nodes.clear();
     view_.points.clear();
+    view_keyframes_ = 0;
   }
-  view_.edges.clear();
-  for (std::size_t i = first; i < kfs.size(); ++i) {
+  if (tracker_.loopClosures() != view_loops_) {
+    std::size_t p = 0;
+    for (std::size_t i = 0; i < view_keyframes_; ++i) {
+      const Keyframe& k = kfs[i];
+      view_.nodes[i].pose = k.world_T_camera.matrix();
+      for (std::size_t j = 0; j < k.frame.points.size(); ++j)
+        if (k.frame.hasDepth(j)) view_.points[p++].position = k.world_T_camera * k.frame.points[j];
+    }
+  }
+  for (std::size_t i = view_keyframes_; i < kfs.size(); ++i) {
     const Keyframe& k = kfs[i];
     view_.nodes.push_back({k.id, k.world_T_camera.matrix()});
     for (std::size_t j = 0; j < k.frame.points.size(); ++j) {
@@ -183,6 +191,9 @@ const PoseGraphView& AgentSlam::graphView() const {
       view_.points.push_back(std::move(p));
     }
   }
+  view_keyframes_ = kfs.size();
+  view_loops_ = tracker_.loopClosures();
+  view_.edges.clear();
   for (const auto& e : tracker_.edges())
     view_.edges.push_back({e.from, e.to, e.type == PoseGraphEdge::Type::LoopClosure, e.information});
   return view_;
