@@ -130,14 +130,31 @@ TEST(OrbMatching, BruteForceEqualsOpenCvKnnWithRatioTest) {
     }
     return out;
   };
-  const cv::Mat a = random(300), b = random(250);
-  for (const auto& [ratio, cap] : std::vector<std::pair<double, int>>{{0.8, 64}, {1.0, 256}, {0.9, 6}}) {
-    const auto got = matchOrb(a, b, ratio, cap);
-    EXPECT_EQ(got, reference(a, b, ratio, cap)) << "ratio " << ratio << ", cap " << cap;
-    EXPECT_GT(got.size(), 20u);
+  // both matchers: the vectorised one (where the CPU has AVX-512 VPOPCNTQ) and the portable one
+  for (const bool simd : {true, false}) {
+    SCOPED_TRACE(simd ? "vectorised where available" : "portable");
+    setSimdMatching(simd);
+    bit = std::bernoulli_distribution(0.04);
+    const cv::Mat a = random(300), b = random(250);
+    for (const auto& [ratio, cap] : std::vector<std::pair<double, int>>{{0.8, 64}, {1.0, 256}, {0.9, 6}}) {
+      const auto got = matchOrb(a, b, ratio, cap);
+      EXPECT_EQ(got, reference(a, b, ratio, cap)) << "ratio " << ratio << ", cap " << cap;
+      EXPECT_GT(got.size(), 20u);
+    }
+    EXPECT_EQ(matchOrb(a, b.row(0)), reference(a, b.row(0), 0.8, 64)) << "a single train descriptor: no ratio test";
+    // every length of the vectorised loop's last block (eight train descriptors per step), with ties
+    // and without (dense bits), and a train set that is a view into a larger matrix
+    for (const int rows : {1, 2, 3, 7, 8, 9, 16, 17, 301}) {
+      const cv::Mat t = random(rows);
+      EXPECT_EQ(matchOrb(a, t, 0.9, 64), reference(a, t, 0.9, 64)) << rows << " train descriptors";
+    }
+    bit = std::bernoulli_distribution(0.5);
+    const cv::Mat dense_a = random(64), dense_b = random(97);
+    EXPECT_EQ(matchOrb(dense_a, dense_b, 1.0, 256), reference(dense_a, dense_b, 1.0, 256));
+    EXPECT_EQ(matchOrb(dense_a, dense_b.rowRange(5, 60), 1.0, 256), reference(dense_a, dense_b.rowRange(5, 60), 1.0, 256));
+    EXPECT_TRUE(matchOrb(a, cv::Mat()).empty());
   }
-  EXPECT_EQ(matchOrb(a, b.row(0)), reference(a, b.row(0), 0.8, 64)) << "a single train descriptor: no ratio test";
-  EXPECT_TRUE(matchOrb(a, cv::Mat()).empty());
+  setSimdMatching(true);
 }
 
 TEST(OrbMatching, GuidedMatchingComparesOnlyKeypointsWithinTheRadius) {

@@ -1,7 +1,12 @@
 #include "acslam/slam/rgbd_frame.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace acslam {
 
@@ -102,7 +107,8 @@ void guidedBest(const cv::Mat& a, const std::vector<cv::Point2f>& predicted, con
 }
 
 ACSLAM_POPCOUNT_CLONES
-void bruteForce(const cv::Mat& a, const cv::Mat& b, double ratio, int max_distance, std::vector<std::pair<int, int>>* out) {
+void bruteForceScalar(const cv::Mat& a, const cv::Mat& b, double ratio, int max_distance,
+                      std::vector<std::pair<int, int>>* out) {
   for (int i = 0; i < a.rows; ++i) {
     const uint8_t* da = a.ptr<uint8_t>(i);
     BestTwo m;
@@ -111,9 +117,100 @@ void bruteForce(const cv::Mat& a, const cv::Mat& b, double ratio, int max_distan
   }
 }
 
+#if defined(__GNUC__) && defined(__x86_64__)
+#define ACSLAM_HAVE_AVX512_POPCOUNT 1
+bool haveAvx512Popcount() {
+  static const bool have = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vpopcntdq");
+  }();
+  return have;
+}
+
+// Eight train descriptors at a time in 64-bit lanes: the train set is transposed once (word k
+// of descriptors j..j+7 in one register), so a query's distances to eight descriptors are four
+// XORs, four VPOPCNTQs and three adds. Each lane keeps its nearest two as BestTwo would over the
+// descriptors it sees (j = lane mod 8, in order); the lanes are then combined: the least
+// distance, at the lowest index that has it, and as second the least of every other lane's
+// best and the winning lane's second. Padding lanes have distance kNone.
+// (GCC 12's AVX-512 min/max intrinsics pass an undefined vector that -Wmaybe-uninitialized
+// flags: GCC bug 105593)
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
+__attribute__((target("avx512f,avx512vpopcntdq")))
+void bruteForceAvx512(const cv::Mat& a, const cv::Mat& b, double ratio, int max_distance,
+                      std::vector<std::pair<int, int>>* out) {
+  const int n = b.rows, blocks = (n + 7) / 8;
+  std::vector<uint64_t> words(static_cast<std::size_t>(blocks) * 32, 0);  // [block][word][lane]
+  for (int j = 0; j < n; ++j) {
+    const uint8_t* d = b.ptr<uint8_t>(j);
+    for (int k = 0; k < 4; ++k) std::memcpy(&words[static_cast<std::size_t>((j / 8) * 32 + k * 8 + j % 8)], d + 8 * k, 8);
+  }
+  const __m512i none = _mm512_set1_epi64(BestTwo::kNone);
+  const __m512i lanes = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+  const int tail = n % 8;
+  const __mmask8 last_valid = tail == 0 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << tail) - 1);
+  alignas(64) int64_t best_l[8], second_l[8], index_l[8];
+  for (int i = 0; i < a.rows; ++i) {
+    uint64_t q[4];
+    std::memcpy(q, a.ptr<uint8_t>(i), 32);
+    const __m512i q0 = _mm512_set1_epi64(static_cast<long long>(q[0])), q1 = _mm512_set1_epi64(static_cast<long long>(q[1]));
+    const __m512i q2 = _mm512_set1_epi64(static_cast<long long>(q[2])), q3 = _mm512_set1_epi64(static_cast<long long>(q[3]));
+    __m512i best = none, second = none, index = _mm512_set1_epi64(-1);
+    for (int blk = 0; blk < blocks; ++blk) {
+      const uint64_t* w = &words[static_cast<std::size_t>(blk) * 32];
+      __m512i d = _mm512_popcnt_epi64(_mm512_xor_si512(_mm512_loadu_si512(w), q0));
+      d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(_mm512_loadu_si512(w + 8), q1)));
+      d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(_mm512_loadu_si512(w + 16), q2)));
+      d = _mm512_add_epi64(d, _mm512_popcnt_epi64(_mm512_xor_si512(_mm512_loadu_si512(w + 24), q3)));
+      if (blk == blocks - 1) d = _mm512_mask_blend_epi64(last_valid, none, d);
+      // BestTwo::add per lane: d < best -> (second, best, index) = (best, d, j); else second = min(second, d)
+      const __mmask8 lt = _mm512_cmplt_epi64_mask(d, best);
+      second = _mm512_min_epi64(second, _mm512_max_epi64(best, d));
+      index = _mm512_mask_blend_epi64(lt, index, _mm512_add_epi64(lanes, _mm512_set1_epi64(8LL * blk)));
+      best = _mm512_min_epi64(best, d);
+    }
+    _mm512_store_si512(best_l, best);
+    _mm512_store_si512(second_l, second);
+    _mm512_store_si512(index_l, index);
+    int win = -1;
+    for (int l = 0; l < 8; ++l) {
+      if (index_l[l] < 0) continue;
+      if (win < 0 || best_l[l] < best_l[win] || (best_l[l] == best_l[win] && index_l[l] < index_l[win])) win = l;
+    }
+    if (win < 0) continue;
+    BestTwo m;
+    m.best = static_cast<int>(best_l[win]);
+    m.index = static_cast<int>(index_l[win]);
+    int64_t sec = second_l[win];
+    for (int l = 0; l < 8; ++l)
+      if (l != win) sec = std::min(sec, best_l[l]);
+    m.second = static_cast<int>(sec);
+    if (m.accepted(ratio, max_distance)) out->emplace_back(i, m.index);
+  }
+}
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#endif
+
+std::atomic<bool> simd_matching{true};
+
+void bruteForce(const cv::Mat& a, const cv::Mat& b, double ratio, int max_distance, std::vector<std::pair<int, int>>* out) {
+#ifdef ACSLAM_HAVE_AVX512_POPCOUNT
+  if (simd_matching.load(std::memory_order_relaxed) && haveAvx512Popcount()) return bruteForceAvx512(a, b, ratio, max_distance, out);
+#endif
+  bruteForceScalar(a, b, ratio, max_distance, out);
+}
+
 bool orbDescriptors(const cv::Mat& d) { return d.empty() || (d.type() == CV_8UC1 && d.cols == 32); }
 
 }  // namespace
+
+bool setSimdMatching(bool enabled) { return simd_matching.exchange(enabled); }
 
 std::vector<std::pair<int, int>> matchOrbGuided(const cv::Mat& a, const std::vector<cv::Point2f>& predicted,
                                                 const cv::Mat& b, const std::vector<cv::KeyPoint>& bk, double radius,
