@@ -335,6 +335,7 @@ TEST(OctoMapper, SameTreeAsOctomapInsertPointCloud) {
                          params.max_range, false, true);
     incremental.insert(scans[s].first, o);
     batch.insert(scans[s].first, o, /*lazy=*/s >= 10);  // a batch on top of a non-empty tree
+    if (s == 29) batch.finishBatch();  // and a second one, its table sized by the first
   }
   batch.finishBatch();
   std::size_t leaves = 0;

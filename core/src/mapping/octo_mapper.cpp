@@ -22,61 +22,70 @@ octomap::OcTreeKey unpack(uint64_t p) {
 }
 
 // Open addressing with linear probing over packed keys, at most half full. octomap's KeySet
-// (a node-based hash set) allocates per voxel, which made malloc the top of the profile.
+// (a node-based hash set) allocates per voxel, which made malloc the top of the profile. A key
+// and its value share a slot: a rebuild's table holds every voxel of the map, far beyond the
+// caches, and each lookup then costs one cache miss instead of two.
 template <class V>
 class KeyTable {
  public:
   // The value of `key`, value-initialised (and *inserted = true) if the key is new.
   V& findOrInsert(uint64_t key, bool* inserted) {
-    if (2 * (size_ + 1) > keys_.size()) grow();
+    if (2 * (size_ + 1) > slots_.size()) grow(std::max<std::size_t>(1024, 2 * slots_.size()));
+    const std::size_t mask = slots_.size() - 1;
     std::size_t i = slot(key);
-    while (keys_[i] != 0 && keys_[i] != key) i = (i + 1) & (keys_.size() - 1);
-    *inserted = keys_[i] == 0;
+    while (slots_[i].key != 0 && slots_[i].key != key) i = (i + 1) & mask;
+    *inserted = slots_[i].key == 0;
     if (*inserted) {
-      keys_[i] = key;
-      values_[i] = V{};
+      slots_[i].key = key;
+      slots_[i].value = V{};
       ++size_;
     }
-    return values_[i];
+    return slots_[i].value;
+  }
+  // room for n keys without growing (the table doubles up to it now, not step by step later)
+  void reserve(std::size_t n) {
+    std::size_t cap = 1024;
+    while (cap < 2 * n) cap *= 2;
+    if (cap > slots_.size()) grow(cap);
   }
   void clear() {
-    std::fill(keys_.begin(), keys_.end(), 0);
+    for (Slot& s : slots_) s.key = 0;
     size_ = 0;
   }
   void release() {
-    keys_ = {};
-    values_ = {};
+    slots_ = {};
     size_ = 0;
   }
   std::size_t size() const { return size_; }
   template <class F>
   void forEach(F&& f) const {
-    for (std::size_t i = 0; i < keys_.size(); ++i)
-      if (keys_[i] != 0) f(keys_[i], values_[i]);
+    for (const Slot& s : slots_)
+      if (s.key != 0) f(s.key, s.value);
   }
 
  private:
+  struct Slot {
+    uint64_t key = 0;
+    V value{};
+  };
   std::size_t slot(uint64_t key) const {
     return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> (64 - bits_));
   }
-  void grow() {
-    std::vector<uint64_t> keys(std::max<std::size_t>(1024, 2 * keys_.size()), 0);
-    std::vector<V> values(keys.size());
-    std::swap(keys, keys_);
-    std::swap(values, values_);
+  void grow(std::size_t capacity) {  // a power of two
+    std::vector<Slot> old(capacity);
+    std::swap(old, slots_);
     bits_ = 0;
-    while ((std::size_t{1} << bits_) < keys_.size()) ++bits_;
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      if (keys[i] == 0) continue;
-      std::size_t j = slot(keys[i]);
-      while (keys_[j] != 0) j = (j + 1) & (keys_.size() - 1);
-      keys_[j] = keys[i];
-      values_[j] = values[i];
+    while ((std::size_t{1} << bits_) < slots_.size()) ++bits_;
+    const std::size_t mask = slots_.size() - 1;
+    for (const Slot& s : old) {
+      if (s.key == 0) continue;
+      std::size_t j = slot(s.key);
+      while (slots_[j].key != 0) j = (j + 1) & mask;
+      slots_[j] = s;
     }
   }
 
-  std::vector<uint64_t> keys_;
-  std::vector<V> values_;
+  std::vector<Slot> slots_;
   std::size_t size_ = 0;
   int bits_ = 0;
 };
@@ -187,6 +196,7 @@ struct OctoMapper::Scratch {
   octomap::KeyRay ray;
   std::vector<octomap::OcTreeKey> free, occupied, ends;
   KeyTable<BatchVoxel> batch;
+  std::size_t batch_hint = 0;  // voxels of the last batch: the next (a rebuild again) is as large or larger
   std::vector<SortedVoxel> sorted;
 };
 
@@ -269,6 +279,7 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
   // most one update per scan, so the order of voxels within a scan does not matter)
   const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
   const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
+  if (s.batch.size() == 0) s.batch.reserve(s.batch_hint);
   auto update = [&](const octomap::OcTreeKey& k, float delta) {
     bool inserted = false;
     BatchVoxel& v = s.batch.findOrInsert(pack(k), &inserted);
@@ -291,6 +302,7 @@ void OctoMapper::finishBatch() {
   s.batch.forEach([&](uint64_t k, const BatchVoxel& v) {
     if (v.log_odds != v.before) s.sorted.push_back(sortedVoxel(unpack(k), v.log_odds));  // NaN != anything
   });
+  s.batch_hint = s.batch.size();
   s.batch.release();  // a rebuild's table is large; the next batch is a rebuild again
   std::sort(s.sorted.begin(), s.sorted.end());
   tree_->write(s.sorted, /*updates=*/false, &changed_columns_);
