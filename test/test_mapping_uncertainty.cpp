@@ -1,5 +1,6 @@
 // Map merging, the IoU map (one test per cell rule of the paper's algorithm 1, the overlap
 // rectangle, N robots) and edge D-optimality on hand-computed matrices.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -307,6 +308,22 @@ TEST(OctoMapper, IncrementalUpdatesAndGrowth) {
 
 // OctoMapper inserts scans itself (and batches write each voxel once); the tree must be the one
 // octomap's insertPointCloud(discretize = true) builds from the same scans, incremental or batch.
+TEST(OctoMapper, RadixSortOfMortonCodes) {
+  std::mt19937_64 rng(5);
+  for (const std::size_t n : {0, 1, 255, 256, 257, 5000, 100000}) {
+    for (const int spread : {48, 20, 9}) {  // keys over all 48 bits, or with equal high bytes
+      std::vector<uint64_t> keys(n);
+      const uint64_t base = (rng() & ((uint64_t{1} << 48) - 1)) & ~((uint64_t{1} << spread) - 1);
+      for (auto& k : keys) k = spread == 48 ? rng() >> 16 : base | (rng() & ((uint64_t{1} << spread) - 1));
+      if (n > 10) keys[3] = keys[7];  // duplicates too
+      std::vector<uint64_t> expected = keys;
+      std::sort(expected.begin(), expected.end());
+      sortKeys48(&keys);
+      EXPECT_EQ(keys, expected) << n << " keys over " << spread << " bits";
+    }
+  }
+}
+
 TEST(OctoMapper, SameTreeAsOctomapInsertPointCloud) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

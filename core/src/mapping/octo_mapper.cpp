@@ -116,11 +116,42 @@ struct SortedVoxel {
   bool operator<(const SortedVoxel& o) const { return morton < o.morton; }
 };
 
+// Ascending by a 48-bit key, LSD radix in bytes (a pass whose byte is the same for every item
+// is skipped: a map spans a small part of the key space, so the high bytes of its Morton codes
+// agree). Stable; with unique keys (a batch's or a scan's voxels) the order is std::sort's.
+template <class T, class Key>
+void radixSort48(std::vector<T>* v, std::vector<T>* tmp, Key key) {
+  if (v->size() < 256) {
+    std::stable_sort(v->begin(), v->end(), [&](const T& a, const T& b) { return key(a) < key(b); });
+    return;
+  }
+  tmp->resize(v->size());
+  for (int shift = 0; shift < 48; shift += 8) {
+    std::size_t count[257] = {};
+    for (const T& x : *v) ++count[((key(x) >> shift) & 0xff) + 1];
+    bool one_bucket = false;
+    for (int b = 1; b <= 256; ++b) one_bucket |= count[b] == v->size();
+    if (one_bucket) continue;
+    for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
+    for (const T& x : *v) (*tmp)[count[(key(x) >> shift) & 0xff]++] = x;
+    std::swap(*v, *tmp);
+  }
+}
+
+void sortByMorton(std::vector<SortedVoxel>* v, std::vector<SortedVoxel>* tmp) {
+  radixSort48(v, tmp, [](const SortedVoxel& x) { return x.morton; });
+}
+
 SortedVoxel sortedVoxel(const octomap::OcTreeKey& k, float value) {
   return {spread3(k[0]) | spread3(k[1]) << 1 | spread3(k[2]) << 2, value, uint32_t{k[0]} << 16 | k[1]};
 }
 
 }  // namespace
+
+void sortKeys48(std::vector<uint64_t>* keys) {
+  std::vector<uint64_t> tmp;
+  radixSort48(keys, &tmp, [](uint64_t k) { return k; });
+}
 
 // An OcTree that writes a sorted batch of voxels in one descent: every node on the way is
 // visited once instead of once per voxel below it. The tree ends up exactly as octomap's
@@ -197,7 +228,7 @@ struct OctoMapper::Scratch {
   std::vector<octomap::OcTreeKey> free, occupied, ends;
   KeyTable<BatchVoxel> batch;
   std::size_t batch_hint = 0;  // voxels of the last batch: the next (a rebuild again) is as large or larger
-  std::vector<SortedVoxel> sorted;
+  std::vector<SortedVoxel> sorted, sort_tmp;
 };
 
 OctoMapper::OctoMapper(const OctoMapperParams& params)
@@ -271,7 +302,7 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
     const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
     for (const auto& k : s.free) s.sorted.push_back(sortedVoxel(k, miss));
     for (const auto& k : s.occupied) s.sorted.push_back(sortedVoxel(k, hit));
-    std::sort(s.sorted.begin(), s.sorted.end());
+    sortByMorton(&s.sorted, &s.sort_tmp);
     tree_->write(s.sorted, /*updates=*/true, &changed_columns_);
     return;
   }
@@ -304,9 +335,10 @@ void OctoMapper::finishBatch() {
   });
   s.batch_hint = s.batch.size();
   s.batch.release();  // a rebuild's table is large; the next batch is a rebuild again
-  std::sort(s.sorted.begin(), s.sorted.end());
+  sortByMorton(&s.sorted, &s.sort_tmp);
   tree_->write(s.sorted, /*updates=*/false, &changed_columns_);
   if (s.sorted.capacity() > (std::size_t{1} << 16)) s.sorted = {};  // as large as the table
+  if (s.sort_tmp.capacity() > (std::size_t{1} << 16)) s.sort_tmp = {};
 }
 
 double OctoMapper::zTop() const {

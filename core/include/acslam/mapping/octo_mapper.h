@@ -86,4 +86,8 @@ class OctoMapper {
   std::vector<uint32_t> changed_columns_;
 };
 
+// Sorts keys below 2^48 ascending: the radix sort that orders a scan's or a batch's voxels by
+// Morton code before they are written (exposed for its test).
+void sortKeys48(std::vector<uint64_t>* keys);
+
 }  // namespace acslam
