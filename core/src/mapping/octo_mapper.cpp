@@ -90,6 +90,49 @@ class KeyTable {
   int bits_ = 0;
 };
 
+// octomap's computeRayKeys (Amanatides & Woo in key space, the same arithmetic on the same
+// types, so the same voxels), handing each key to visit() instead of storing the ray: the
+// voxels from the origin's up to, not including, the end's. False if either end is outside
+// the tree.
+template <class Visit>
+bool rayKeys(const octomap::OcTree& t, const octomap::point3d& origin, const octomap::point3d& end, Visit&& visit) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!t.coordToKeyChecked(origin, key_origin) || !t.coordToKeyChecked(end, key_end)) return false;
+  if (key_origin == key_end) return true;
+  visit(key_origin);
+  octomap::point3d direction = end - origin;
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double res = t.getResolution();
+  int step[3];
+  double t_max[3], t_delta[3];
+  octomap::OcTreeKey current = key_origin;
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : direction(i) < 0.0 ? -1 : 0;
+    if (step[i] != 0) {
+      double border = t.keyToCoord(current[i]);
+      border += static_cast<float>(step[i] * res * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = res / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  while (true) {
+    unsigned dim;
+    if (t_max[0] < t_max[1]) dim = t_max[0] < t_max[2] ? 0 : 2;
+    else dim = t_max[1] < t_max[2] ? 1 : 2;
+    current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
+    t_max[dim] += t_delta[dim];
+    if (current == key_end) break;
+    // past the ray's length without meeting the end's voxel (rounding): stop, as octomap does
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) break;
+    visit(current);
+  }
+  return true;
+}
+
 // A voxel of a batch: its log-odds so far, and what the tree held before the batch (NaN: no
 // node). 8 bytes: a rebuild's table holds every voxel of the map.
 struct BatchVoxel {
@@ -224,8 +267,7 @@ struct OctoMapper::Scratch {
   KeyTable<uint8_t> scan;  // this scan's voxels: kEndpoint (endpoint seen), kUpdated (in free/occupied)
   static constexpr uint8_t kEndpoint = 1, kUpdated = 2;
   octomap::Pointcloud discrete;
-  octomap::KeyRay ray;
-  std::vector<octomap::OcTreeKey> free, occupied, ends;
+  std::vector<octomap::OcTreeKey> free, occupied;
   KeyTable<BatchVoxel> batch;
   std::size_t batch_hint = 0;  // voxels of the last batch: the next (a rebuild again) is as large or larger
   std::vector<SortedVoxel> sorted, sort_tmp;
@@ -243,7 +285,6 @@ void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const
   s.scan.clear();
   s.free.clear();
   s.occupied.clear();
-  s.ends.clear();
   s.discrete.clear();
   bool inserted = false;
   // computeDiscreteUpdate: one ray per endpoint voxel, cast to the voxel's centre
@@ -256,33 +297,36 @@ void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const
     flags |= Scratch::kEndpoint;
     s.discrete.push_back(tree_->keyToCoord(k));
   }
-  // computeUpdate: the rays' voxels are free, in-range endpoints occupied, and occupied wins
+  // computeUpdate: the rays' voxels are free, in-range endpoints occupied, and occupied wins.
+  // The occupied endpoints are marked first, so each ray voxel is judged as it is walked (octomap
+  // collects every ray's keys and filters them afterwards: the same sets).
   const octomap::point3d origin(static_cast<float>(origin_d.x()), static_cast<float>(origin_d.y()),
                                 static_cast<float>(origin_d.z()));
   const double maxrange = params_.max_range;
+  auto inRange = [&](const octomap::point3d& p) { return maxrange < 0.0 || (p - origin).norm() <= maxrange; };
   for (const octomap::point3d& p : s.discrete) {
-    if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
-      if (tree_->computeRayKeys(origin, p, s.ray)) s.ends.insert(s.ends.end(), s.ray.begin(), s.ray.end());
-      octomap::OcTreeKey key;
-      if (tree_->coordToKeyChecked(p, key)) {
-        uint8_t& flags = s.scan.findOrInsert(pack(key), &inserted);
-        if (!(flags & Scratch::kUpdated)) {
-          flags |= Scratch::kUpdated;
-          s.occupied.push_back(key);
-        }
+    octomap::OcTreeKey key;
+    if (inRange(p) && tree_->coordToKeyChecked(p, key)) {
+      uint8_t& flags = s.scan.findOrInsert(pack(key), &inserted);
+      if (!(flags & Scratch::kUpdated)) {
+        flags |= Scratch::kUpdated;
+        s.occupied.push_back(key);
       }
-    } else {
-      const octomap::point3d direction = (p - origin).normalized();
-      const octomap::point3d new_end = origin + direction * static_cast<float>(maxrange);
-      if (tree_->computeRayKeys(origin, new_end, s.ray)) s.ends.insert(s.ends.end(), s.ray.begin(), s.ray.end());
     }
   }
-  // s.ends holds the free candidates of all rays; the occupied voxels are already marked
-  for (const auto& key : s.ends) {
+  auto freeVoxel = [&](const octomap::OcTreeKey& key) {
     uint8_t& flags = s.scan.findOrInsert(pack(key), &inserted);
-    if (flags & Scratch::kUpdated) continue;
+    if (flags & Scratch::kUpdated) return;
     flags |= Scratch::kUpdated;
     s.free.push_back(key);
+  };
+  for (const octomap::point3d& p : s.discrete) {
+    if (inRange(p)) {
+      rayKeys(*tree_, origin, p, freeVoxel);
+    } else {
+      const octomap::point3d direction = (p - origin).normalized();
+      rayKeys(*tree_, origin, origin + direction * static_cast<float>(maxrange), freeVoxel);
+    }
   }
 }
 
