@@ -496,12 +496,17 @@ TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
   sim::Simulator sim(*w, {0.01, 3});
   const sim::RobotSpec& r = w->spec.robots[0];
   AgentSlam slam(sim::pinholeCamera(r.camera), sim::baseToCamera(r));
+  AgentSlamParams rebuild_params;
+  rebuild_params.rebuild_min_shift = 0.0;
+  rebuild_params.rebuild_min_interval = 0.0;
+  AgentSlam rebuilding(sim::pinholeCamera(r.camera), sim::baseToCamera(r), rebuild_params);
   double last_view_check = -1e9;
   int view_checks = 0, views_after_closure = 0;
   sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
     if (i != 0) return;
     const Pose2D o = sim.odometry(0);
     slam.process(f.intensity, f.depth, f.stamp, &o);
+    rebuilding.process(f.intensity, f.depth, f.stamp, &o);
     // the per-edge cache of the D-optimality, asked between frames as the executor does
     if (slam.tracker().keyframes().size() % 4 == 0) {
       std::vector<Matrix6d> infos;
@@ -551,6 +556,14 @@ TEST(AgentSlam, MapOfTwoRoomsMatchesTheGroundTruth) {
   EXPECT_EQ(slam.tracker().state(), SlamState::Ok);
   EXPECT_GT(slam.tracker().loopClosures(), 0) << "the cache must have seen loop-closure edges";
   EXPECT_GT(views_after_closure, 5) << view_checks << " view checks";
+  // no closure here moved a keyframe by rebuild_min_shift: no rebuild, and none counted; a twin
+  // that rebuilds after every closure counts its rebuilds' time, within its mapping time
+  EXPECT_EQ(slam.timing().rebuilds, 0);
+  EXPECT_EQ(slam.timing().rebuild_s, 0.0);
+  const AgentSlamTiming& tm = rebuilding.timing();
+  EXPECT_GT(tm.rebuilds, 0);
+  EXPECT_GT(tm.rebuild_s, 0.0);
+  EXPECT_LE(tm.rebuild_s, tm.mapping_s);
   RecordProperty("ssim_x1000", static_cast<int>(1000 * q.ssim));
   RecordProperty("mse_x1000", static_cast<int>(1000 * q.mse));
   RecordProperty("ncc_x1000", static_cast<int>(1000 * q.ncc));

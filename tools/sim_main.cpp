@@ -742,7 +742,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
               << a.lc->tracker().keyframes().size() << " keyframes, D-opt " << std::setprecision(6) << a.lc->dOptimality()
               << std::setprecision(3) << "; per frame: tracking " << 1000 * tm.tracking_s / std::max(1L, tm.frames)
               << " ms, mapping " << 1000 * tm.mapping_s / std::max(1L, tm.frames) << " ms (" << tm.rebuilds
-              << " rebuilds), projection " << 1000 * tm.projection_s / std::max(1L, tm.projections) << " ms per update\n";
+              << " rebuilds, " << tm.rebuild_s << " s), projection " << 1000 * tm.projection_s / std::max(1L, tm.projections) << " ms per update\n";
     const std::string sep = i ? ", " : "";
     ate += sep + std::to_string(r_lc);
     ate_no += sep + std::to_string(r_no);

@@ -75,7 +75,8 @@ static std::string stagesJson(const CycleTiming& t) {
 static std::string wallJson(const Summary& s) {
   std::ostringstream o;
   o << std::setprecision(5) << "{\"slam\": " << s.wall_slam_s << ", \"decisions\": " << s.wall_decisions_s
-    << ", \"cameras\": " << s.wall_cameras_s << ", \"control\": " << s.wall_control_s << ", \"other\": " << s.wall_other_s << "}";
+    << ", \"cameras\": " << s.wall_cameras_s << ", \"control\": " << s.wall_control_s << ", \"other\": " << s.wall_other_s
+    << ", \"slam_map_rebuilds\": " << s.wall_map_rebuilds_s << "}";
   return o.str();
 }
 
@@ -450,6 +451,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   sm.decision_cycle_ms.total_when_assigning = medianRequestCycle(executor.timings());
   sm.decision_cycle_ms_median = sm.decision_cycle_ms.total;
   sm.wall_slam_s = wall_slam;
+  for (const auto& a : slam) sm.wall_map_rebuilds_s += a->timing().rebuild_s;
   sm.wall_decisions_s = wall_decisions;
   sm.wall_cameras_s = simulator.cameraSeconds();
   sm.wall_control_s = wall_control;

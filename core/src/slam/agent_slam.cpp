@@ -101,9 +101,11 @@ TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double
       rebuild_pending_ |= shift >= params_.rebuild_min_shift;
     }
     if (rebuild_pending_ && stamp - last_rebuild_ >= params_.rebuild_min_interval) {
+      const auto t_rebuild = Clock::now();
       mapper_.clear();
       for (const Keyframe& k : tracker_.keyframes()) insertKeyframe(k, true);
       mapper_.finishBatch();
+      timing_.rebuild_s += since(t_rebuild);
       ++timing_.rebuilds;
       rebuild_pending_ = false;
       last_rebuild_ = stamp;

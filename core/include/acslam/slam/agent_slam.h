@@ -46,6 +46,7 @@ struct AgentSlamParams {
 
 struct AgentSlamTiming {
   double tracking_s = 0, mapping_s = 0, projection_s = 0;
+  double rebuild_s = 0;  // the part of mapping_s spent rebuilding the map after loop closures
   long frames = 0, keyframes = 0, projections = 0, rebuilds = 0;
 };
 

@@ -74,6 +74,7 @@ struct Summary {
   // cycles, rendering the cameras and lasers, the control steps (path following, re-planning,
   // the laser layer), and the rest (physics, metrics, progress)
   double wall_slam_s = 0, wall_decisions_s = 0, wall_cameras_s = 0, wall_control_s = 0, wall_other_s = 0;
+  double wall_map_rebuilds_s = 0;  // the part of wall_slam_s spent rebuilding maps after loop closures
   CoverageTimes time_to_coverage, time_to_coverage_ground;  // all agents, ground robots
   double mse = 0, ssim = 0, ncc = 0, cs = 0;
   double peak_rss_mb = 0;
