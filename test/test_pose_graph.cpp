@@ -167,3 +167,26 @@ TEST(PoseGraph, OptimumOfANoisy3DGraphIsStationary) {
   EXPECT_LT(max_grad, 1e-2) << "chi2 " << before << " -> " << after;
   RecordProperty("max_gradient_x1e6", static_cast<int>(1e6 * max_grad));
 }
+
+TEST(PoseGraph, EdgeFromANodeToItselfKeepsItsCrossTerms) {
+  // a self-edge's Hessian block is (Ji + Jj)^T Omega (Ji + Jj): the same linear system a pair of
+  // nodes gets when they are merged. Its covariance must match that of the full form, computed
+  // here by hand from the Jacobians.
+  PoseGraph g;
+  g.addNode(Eigen::Isometry3d::Identity());
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(1.0, 0.2, 0.0);
+  T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  g.addNode(T);
+  const Matrix6d info = Matrix6d::Identity() * 4;
+  g.addEdge({0, 1, T, info, false});
+  Eigen::Isometry3d Z = Eigen::Isometry3d::Identity();
+  Z.translation() = Eigen::Vector3d(0.0, 0.1, 0.0);
+  Z.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  g.addEdge({1, 1, Z, info, false});
+  Matrix6d A0, B0, Ai, Aj;
+  PoseGraph::edgeJacobians(g.nodes()[0], T, T, &A0, &B0);
+  PoseGraph::edgeJacobians(T, T, Z, &Ai, &Aj);
+  const Matrix6d H = B0.transpose() * info * B0 + (Ai + Aj).transpose() * info * (Ai + Aj);
+  EXPECT_TRUE(g.marginalCovariance(1).isApprox(H.inverse(), 1e-9)) << g.marginalCovariance(1) << "\n\n" << H.inverse();
+}

@@ -90,8 +90,10 @@ class System {
       EdgeBlocks eb;
       eb.ii = a >= 0 ? offsets(a, a) : -1;
       eb.jj = c >= 0 ? offsets(c, c) : -1;
-      eb.ij = a >= 0 && c >= 0 && a != c ? offsets(std::max(a, c), std::min(a, c)) : -1;
+      // (an edge from a node to itself puts its cross terms on the node's own diagonal block)
+      eb.ij = a >= 0 && c >= 0 ? (a != c ? offsets(std::max(a, c), std::min(a, c)) : eb.ii) : -1;
       eb.from_is_row = a > c;
+      eb.self = a == c;
       edge_blocks_.push_back(eb);
     }
     diag_.resize(static_cast<std::size_t>(6 * n_));
@@ -122,7 +124,8 @@ class System {
         b_.segment<6>(6 * (e.to - 1)) += Jj.transpose() * Or;
         add(eb.jj, Jj.transpose() * OJj);
       }
-      if (eb.ij >= 0) add(eb.ij, eb.from_is_row ? Mat66(Ji.transpose() * OJj) : Mat66(Jj.transpose() * OJi));
+      if (eb.ij >= 0 && eb.self) add(eb.ij, Ji.transpose() * OJj + Jj.transpose() * OJi);
+      else if (eb.ij >= 0) add(eb.ij, eb.from_is_row ? Mat66(Ji.transpose() * OJj) : Mat66(Jj.transpose() * OJi));
     }
   }
 
@@ -143,6 +146,7 @@ class System {
   struct EdgeBlocks {
     int ii = -1, jj = -1, ij = -1;  // into offsets_
     bool from_is_row = false;       // the off-diagonal block is (from, to), else (to, from)
+    bool self = false;              // from == to: ij is the diagonal block, with both cross terms
   };
 
   int columnStart(int col, int row) const {
