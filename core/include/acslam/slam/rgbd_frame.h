@@ -69,7 +69,7 @@ std::vector<std::pair<int, int>> matchOrbGuided(const cv::Mat& a, const std::vec
 
 // Brute-force Hamming matching with Lowe's ratio test and a distance cap: returns pairs
 // (index in a, index in b). On CPUs with AVX-512 VPOPCNTQ eight train descriptors are compared
-// at once (same result, about 6x faster on 300 x 300).
+// at once (the same result).
 std::vector<std::pair<int, int>> matchOrb(const cv::Mat& a, const cv::Mat& b, double ratio = 0.8, int max_distance = 64);
 
 // false: matchOrb uses its portable loop even where AVX-512 is available (for the tests that
