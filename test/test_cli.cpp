@@ -441,6 +441,60 @@ TEST(ExperimentCli, InjectedFaultsAreSurvived) {
   EXPECT_TRUE(has(r.out, "faults[0].agent' = 'robot_9'")) << r.out;
 }
 
+// The paper's offline drone map (experiment.uav_offline, the default): the UAV flies its
+// lawnmower once before the ground robots start. The ground robots never read the UAV's map, so
+// their run is the one they have with the UAV flying along (uav_offline: false), to the byte;
+// only the team's coverage (the UAV's map is there from the start) and the UAV's own figures
+// differ. A fault on the surveyed UAV is rejected.
+TEST(ExperimentCli, OfflineUavSurveyLeavesTheGroundRunUnchanged) {
+  const std::string exp = ACSLAM_EXPERIMENT_CLI;
+  const std::string dir = makeTempDir();
+  const std::string world = sourceDir() + "/worlds/two_rooms.yaml";
+  std::string preset = readFile(sourceDir() + "/config/methods/ours.yaml");
+  const auto at = preset.find("\nexperiment:\n");
+  ASSERT_NE(at, std::string::npos);
+  preset.insert(at + 13, "  uav_offline: false\n");
+  writeFile(dir + "/online.yaml", preset);
+  auto r = runCommand(exp + " --world " + world + " --duration 40 --seed 4 --out " + dir + "/offline");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "UAV survey done: ")) << r.out;
+  r = runCommand(exp + " --world " + world + " --method " + dir + "/online.yaml --duration 40 --seed 4 --out " + dir + "/online");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(has(r.out, "UAV survey")) << r.out;
+  EXPECT_EQ(readFile(dir + "/offline/goals.csv"), readFile(dir + "/online/goals.csv"));
+  auto off = readCsv(dir + "/offline/timeseries.csv"), on = readCsv(dir + "/online/timeseries.csv");
+  ASSERT_EQ(off["t"].size(), on["t"].size());
+  ASSERT_GT(off["t"].size(), 5u);
+  for (const auto& [name, column] : off) {
+    if (name == "wall_s" || name == "coverage_pct") continue;
+    EXPECT_EQ(column, on[name]) << name;
+  }
+  // at t = 0 only the surveyed UAV has a map
+  EXPECT_GT(std::stod(off["coverage_pct"][0]), 50.0);
+  EXPECT_EQ(std::stod(on["coverage_pct"][0]), 0.0);
+  const YAML::Node so = YAML::LoadFile(dir + "/offline/summary.json"), sn = YAML::LoadFile(dir + "/online/summary.json");
+  EXPECT_GT(so["uav_survey_s"].as<double>(), 10.0);
+  EXPECT_EQ(sn["uav_survey_s"].as<double>(), 0.0);
+  EXPECT_GT(so["wall_breakdown_s"]["uav_survey"].as<double>(), 0.0);
+  EXPECT_LT(so["wall_breakdown_s"]["uav_survey"].as<double>(), so["wall_s"].as<double>());
+  EXPECT_EQ(sn["wall_breakdown_s"]["uav_survey"].as<double>(), 0.0);
+  // the UAV flew the whole pattern in the survey (1 m/s), then hovered
+  EXPECT_GT(so["distance_m"]["uav_0"].as<double>(), 0.8 * so["uav_survey_s"].as<double>());
+  EXPECT_LT(so["distance_m"]["uav_0"].as<double>(), 1.2 * so["uav_survey_s"].as<double>());
+  EXPECT_GT(so["ate_rmse_m"]["uav_0"].as<double>(), 0.0);
+  EXPECT_LT(so["ate_rmse_m"]["uav_0"].as<double>(), 0.5);
+  EXPECT_GE(so["coverage_pct"].as<double>(), so["coverage_ground_pct"].as<double>());
+  // a fault on the surveyed UAV: exit 2 before the run, naming the fault and the switch
+  writeFile(dir + "/uav_fault.yaml", "faults:\n  - {type: camera_blackout, agent: uav_0, start: 5, duration: 5}\n");
+  r = runCommand(exp + " --world " + world + " --duration 10 --faults " + dir + "/uav_fault.yaml --out " + dir + "/fault");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_TRUE(has(r.out, "fault camera_blackout on uav_0")) << r.out;
+  EXPECT_TRUE(has(r.out, "uav_offline: false")) << r.out;
+  r = runCommand(exp + " --world " + world + " --method " + dir + "/online.yaml --duration 10 --faults " + dir +
+                 "/uav_fault.yaml --out " + dir + "/fault_online");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+}
+
 // Results are never lost: an output folder that cannot be created or a disk without room is a
 // clear error before the run starts, and the files of an earlier run stay as they were.
 TEST(ExperimentCli, UnwritableOutputOrFullDiskFailsBeforeTheRun) {

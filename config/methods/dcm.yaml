@@ -46,3 +46,5 @@ executor:
 experiment:
   slam_rate: 5.0
   lawnmower_spacing: 2.0
+  # uav_offline: true (the default): the UAV flies its lawnmower once before the ground robots
+  # start, the paper's offline drone map; false: it flies during the exploration

@@ -76,7 +76,7 @@ static std::string wallJson(const Summary& s) {
   std::ostringstream o;
   o << std::setprecision(5) << "{\"slam\": " << s.wall_slam_s << ", \"decisions\": " << s.wall_decisions_s
     << ", \"cameras\": " << s.wall_cameras_s << ", \"control\": " << s.wall_control_s << ", \"other\": " << s.wall_other_s
-    << ", \"slam_map_rebuilds\": " << s.wall_map_rebuilds_s << "}";
+    << ", \"slam_map_rebuilds\": " << s.wall_map_rebuilds_s << ", \"uav_survey\": " << s.uav_survey_wall_s << "}";
   return o.str();
 }
 
@@ -84,8 +84,8 @@ std::string Summary::benchJson() const {
   std::ostringstream o;
   o << std::setprecision(6) << "{\"world\": \"" << jsonEscape(world) << "\", \"method\": \"" << jsonEscape(method)
     << "\", \"seed\": " << seed << ", \"duration_s\": " << duration_s << ", \"wall_s\": " << wall_s
-    << ", \"rtf\": " << rtf << ", \"coverage_pct\": " << coverage_pct << ", \"coverage_ground_pct\": " << coverage_ground_pct
-    << ", \"decision_cycle_ms\": " << stagesJson(decision_cycle_ms) << ", \"wall_breakdown_s\": " << wallJson(*this)
+    << ", \"rtf\": " << rtf << ", \"uav_survey_s\": " << uav_survey_s << ", \"coverage_pct\": " << coverage_pct
+    << ", \"coverage_ground_pct\": " << coverage_ground_pct << ", \"decision_cycle_ms\": " << stagesJson(decision_cycle_ms) << ", \"wall_breakdown_s\": " << wallJson(*this)
     << ", \"peak_rss_mb\": " << peak_rss_mb << "}";
   return o.str();
 }
@@ -125,6 +125,7 @@ std::string Summary::toJson() const {
   o << std::fixed << std::setprecision(4);
   o << "{\n  \"world\": \"" << jsonEscape(world) << "\",\n  \"method\": \"" << jsonEscape(method) << "\",\n  \"seed\": " << seed
     << ",\n  \"duration_s\": " << duration_s << ",\n  \"wall_s\": " << wall_s << ",\n  \"rtf\": " << rtf
+    << ",\n  \"uav_survey_s\": " << uav_survey_s
     << ",\n  \"coverage_pct\": " << coverage_pct << ",\n  \"coverage_ground_pct\": " << coverage_ground_pct
     << ",\n  \"coverage_free_pct\": " << coverage_free_pct
     << ",\n  \"free_area_m2\": " << free_area_m2 << ",\n  \"iou_area_m2\": " << iou_area_m2
@@ -268,18 +269,20 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   std::vector<long> frames(n, 0);
   std::vector<std::vector<Point2D>> est_track(n);
   double wall_slam = 0, wall_decisions = 0, wall_control = 0;
-  simulator.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
+  // one camera frame of agent i from `source` (the experiment's simulator, or the UAV survey's)
+  auto processFrame = [&](const sim::Simulator& source, std::size_t i, const sim::CameraFrame& f) {
     ++frames[i];
-    const auto& r = simulator.robot(i);
-    const Pose2D odom = simulator.odometry(i);
+    const auto& r = source.robot(i);
+    const Pose2D odom = source.odometry(i);
     const auto ts = Clock::now();
     slam[i]->process(f.intensity, f.depth, f.stamp, &odom);
     wall_slam += std::chrono::duration<double>(Clock::now() - ts).count();
-    const auto s = simulator.truth(i);  // metrics only
+    const auto s = source.truth(i);  // metrics only
     const Pose2D truth = relative(r.pose, {s.x, s.y, s.yaw});
     const Pose2D e = slam[i]->basePose();
     ate_err[i].push_back(std::hypot(e.x - truth.x, e.y - truth.y));
-  });
+  };
+  simulator.onCamera([&](std::size_t i, const sim::CameraFrame& f) { processFrame(simulator, i, f); });
   simulator.onScan([&](std::size_t i, const sim::LaserScanData& d) {
     RangeScan& s = scans[i];
     s.angle_min = d.angle_min;
@@ -290,10 +293,12 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   // UAV lawnmower patterns
   std::vector<std::vector<Point2D>> pattern(n);
   std::vector<std::size_t> next_wp(n, 0);
+  bool any_uav = false;
   for (std::size_t i = 0; i < n; ++i)
-    if (simulator.robot(i).type == AgentType::Uav)
+    if (simulator.robot(i).type == AgentType::Uav) {
       pattern[i] = sim::lawnmower(world->geometry->contentBounds(), st.lawnmower_spacing, 0.5);
-
+      any_uav = true;
+    }
   // with_graph: the pose-graph views, which only the decision cycles read (for ground robots:
   // the UAV makes no decisions); a view is rebuilt after each loop closure, too costly per control step
   auto inputs = [&](bool with_graph) {
@@ -338,6 +343,70 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     }
     csv << "\n";
   }
+  const auto t_start = Clock::now();
+  double survey_s = 0, survey_cameras_s = 0, survey_wall_s = 0;
+  std::vector<double> survey_distance(n, 0.0);
+  if (st.uav_offline && any_uav) {
+    for (const sim::Fault& f : simulator.faults())
+      if (simulator.robot(f.agent_index).type == AgentType::Uav)
+        throw ConfigError(opt.faults.empty() ? opt.world : opt.faults,
+                          std::string("fault ") + toString(f.type) + " on " + f.agent +
+                              ": the UAV's map is built before the experiment (experiment.uav_offline: true); "
+                              "set uav_offline: false in the method preset to fault a UAV that flies during it");
+    // The paper's offline drone map: the UAVs fly their patterns once, in a simulator of their
+    // own, before the ground robots start (their cameras and lasers stay off meanwhile). The
+    // experiment's simulator then keeps each UAV hovering at its start with its sensors off.
+    sim::Simulator survey(*world, {simulator.stepSize(), opt.seed});
+    for (std::size_t i = 0; i < n; ++i)
+      if (simulator.robot(i).type != AgentType::Uav) survey.setSensorsEnabled(i, false);
+    survey.onCamera([&](std::size_t i, const sim::CameraFrame& f) { processFrame(survey, i, f); });
+    // bound: twice the pattern's length at the UAV's speed, plus a minute
+    double longest = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double len = 0;
+      for (std::size_t k = 1; k < pattern[i].size(); ++k) len += distance(pattern[i][k - 1], pattern[i][k]);
+      if (!pattern[i].empty()) len += distance(pattern[i][0], {simulator.robot(i).pose.x, simulator.robot(i).pose.y});
+      longest = std::max(longest, len);
+    }
+    const double limit = 2.0 * longest / st.uav_speed + 60.0;
+    const long report_every = std::max(1L, std::lround(60.0 / survey.stepSize()));
+    progress << "UAV survey (the paper's offline drone map): " << std::fixed << std::setprecision(0) << longest
+             << " m of lawnmower at " << std::setprecision(1) << st.uav_speed << " m/s before the ground robots start"
+             << std::endl;
+    for (long k = 0;; ++k) {
+      bool done = true;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (pattern[i].empty()) continue;
+        if (!survey.waypointReached(i)) {
+          done = false;
+        } else if (next_wp[i] < pattern[i].size()) {
+          survey.setWaypoint(i, pattern[i][next_wp[i]].x, pattern[i][next_wp[i]].y, st.uav_speed);
+          ++next_wp[i];
+          done = false;
+        }
+      }
+      if (done) break;
+      if (survey.time() > limit)
+        throw Error(opt.world + ": the UAV survey did not finish its lawnmower within " + std::to_string(limit) +
+                    " s of sim time");
+      if (k > 0 && k % report_every == 0)
+        progress << "  survey t = " << std::fixed << std::setprecision(0) << survey.time() << " s, wall " << std::setprecision(1)
+                 << std::chrono::duration<double>(Clock::now() - t_start).count() << " s" << std::endl;
+      survey.step();
+    }
+    survey_s = survey.time();
+    survey_cameras_s = survey.cameraSeconds();
+    survey_wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+    for (std::size_t i = 0; i < n; ++i)
+      if (!pattern[i].empty()) {
+        survey_distance[i] = survey.odometryDistance(i);
+        pattern[i].clear();  // it hovers from now on
+        simulator.setSensorsEnabled(i, false);
+      }
+    progress << "UAV survey done: " << std::fixed << std::setprecision(0) << survey_s << " s of sim time, "
+             << std::setprecision(1) << survey_wall_s << " s wall" << std::endl;
+  }
+
   const long steps = std::lround(opt.duration / simulator.stepSize());
   const long control_every = std::max(1L, std::lround(1.0 / (st.control_rate * simulator.stepSize())));
   const long decide_every = std::max(1L, std::lround(st.executor.decision_period / simulator.stepSize()));
@@ -426,7 +495,9 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   for (auto& s : slam) s->updateGrid();
   executor.maybeDecide(simulator.time() + st.executor.decision_period, inputs(true));  // final maps
   Summary sm;
-  sm.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  sm.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  sm.uav_survey_s = survey_s;
+  sm.uav_survey_wall_s = survey_wall_s;
   sm.world = world->spec.name;
   sm.method = opt.method;
   sm.seed = opt.seed;
@@ -453,7 +524,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   sm.wall_slam_s = wall_slam;
   for (const auto& a : slam) sm.wall_map_rebuilds_s += a->timing().rebuild_s;
   sm.wall_decisions_s = wall_decisions;
-  sm.wall_cameras_s = simulator.cameraSeconds();
+  sm.wall_cameras_s = simulator.cameraSeconds() + survey_cameras_s;
   sm.wall_control_s = wall_control;
   sm.wall_other_s = std::max(0.0, sm.wall_s - wall_slam - wall_decisions - sm.wall_cameras_s - wall_control);
   if (!executor.teamMap().empty()) {
@@ -471,7 +542,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     a.lost_events = slam[i]->tracker().lostEvents();
     a.loop_closures = slam[i]->tracker().loopClosures();
     a.keyframes = static_cast<int>(slam[i]->tracker().keyframes().size());
-    a.distance_m = simulator.odometryDistance(i);
+    a.distance_m = simulator.odometryDistance(i) + survey_distance[i];
     const auto& r = executor.record(i);
     a.relocalizations = r.relocalizations;
     a.goals_issued = static_cast<int>(r.goals_issued.size());

@@ -110,6 +110,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"odom_fusion", {nullptr, 0, 0, false, &s.odom_fusion}},
                {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
                {"uav_speed", {&s.uav_speed, 0.05, 10, false}},
+               {"uav_offline", {nullptr, 0, 0, false, &s.uav_offline}},
                {"sample_period", {&s.sample_period, 0.1, 3600, false}}});
   s.orb_features = static_cast<int>(features);
   if (f.slow_distance < f.stop_distance)

@@ -33,6 +33,7 @@ Simulator::Simulator(const World& world, SimConfig config)
     traj_.push_back({{0.0, last_.back().x, last_.back().y, last_.back().yaw}});
     next_camera_.push_back(0);
     next_scan_.push_back(0);
+    sensors_on_.push_back(1);
   }
 }
 
@@ -100,13 +101,13 @@ void Simulator::step() {
     }
     last_[i] = s;
     if (step_count_ % 10 == 0) traj_[i].push_back({time_, s.x, s.y, s.yaw});
-    const bool responsive = !faultActive(i, Fault::Type::Unresponsive);
-    if (camera_cb_ && responsive && step_count_ >= next_camera_[i]) {
+    const bool sensing = sensors_on_[i] && !faultActive(i, Fault::Type::Unresponsive);
+    if (camera_cb_ && sensing && step_count_ >= next_camera_[i]) {
       next_camera_[i] = step_count_ + periodSteps(robots_[i].camera.rate_hz, config_.step);
       renderCamera(i, &frame_);
       camera_cb_(i, frame_);
     }
-    if (scan_cb_ && responsive && robots_[i].laser.enabled && step_count_ >= next_scan_[i]) {
+    if (scan_cb_ && sensing && robots_[i].laser.enabled && step_count_ >= next_scan_[i]) {
       next_scan_[i] = step_count_ + periodSteps(robots_[i].laser.rate_hz, config_.step);
       renderScan(i, &scan_);
       scan_cb_(i, scan_);

@@ -61,7 +61,11 @@ struct CoverageTimes {
 struct Summary {
   std::string world, method;
   uint64_t seed = 1;
-  double duration_s = 0, wall_s = 0, rtf = 0;
+  double duration_s = 0, wall_s = 0, rtf = 0;  // rtf: duration_s / wall_s (the survey's wall time included)
+  // the UAVs' survey before the ground robots start (Settings::uav_offline): sim time, and wall
+  // time (part of wall_s; its SLAM and cameras are in wall_slam_s and wall_cameras_s too); 0 when
+  // the UAVs fly during the exploration
+  double uav_survey_s = 0, uav_survey_wall_s = 0;
   // explored (known) share of the true free floor: all agents, ground robots only; and the
   // share the all-agent map knows as free
   double coverage_pct = 0, coverage_ground_pct = 0, coverage_free_pct = 0, free_area_m2 = 0;

@@ -21,6 +21,10 @@ struct Settings {
   bool odom_fusion = true;         // the tracker fuses each frame with the odometry (TrackerParams)
   double lawnmower_spacing = 2.0;  // m between the UAV's lines
   double uav_speed = 1.0;          // m/s
+  // The paper's offline drone map: each UAV flies its lawnmower once before the ground robots
+  // start (a survey, sim time outside `duration`), and its map is merged as it stands; false:
+  // the UAV flies the pattern over and over while the ground robots explore.
+  bool uav_offline = true;
   double sample_period = 5.0;      // s between rows of timeseries.csv
 };
 

@@ -63,6 +63,11 @@ class Simulator {
   // Sensors are rendered only when a callback is set.
   void onCamera(CameraCallback cb) { camera_cb_ = std::move(cb); }
   void onScan(ScanCallback cb) { scan_cb_ = std::move(cb); }
+  // An agent whose sensors are off renders no camera frame and no scan (it still moves and
+  // keeps its odometry): the experiment's UAV survey runs without the ground robots' cameras,
+  // and the ground robots' exploration without the surveyed UAV's.
+  void setSensorsEnabled(std::size_t agent, bool enabled) { sensors_on_.at(agent) = enabled; }
+  bool sensorsEnabled(std::size_t agent) const { return sensors_on_.at(agent) != 0; }
 
   void step();
   void runFor(double seconds);
@@ -104,6 +109,7 @@ class Simulator {
   std::vector<BodyState> last_;
   std::vector<std::vector<TrajectoryPoint>> traj_;
   std::vector<long> next_camera_, next_scan_;  // in steps
+  std::vector<char> sensors_on_;
   CameraCallback camera_cb_;
   ScanCallback scan_cb_;
   CameraFrame frame_;
