@@ -2,6 +2,8 @@
 // on the real house map; plugins are used directly (no pluginlib) with their declared defaults.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <random>
 #include <set>
 
 #include "acslam/errors.h"
@@ -253,6 +255,74 @@ TEST(OpenCv, SameMapReusesTheResultChangedMapIsDetectedAgain) {
     EXPECT_TRUE(same(again, fresh));
     if (m != &small) {
       EXPECT_FALSE(same(again, first));
+    }
+  }
+}
+
+namespace {
+
+// splitFrontierCells as it was, with a std::map index: the reference for the dense index.
+std::vector<std::vector<acslam::Cell>> splitReference(const std::vector<acslam::Cell>& cells, int max_steps) {
+  if (max_steps <= 0 || cells.empty()) return {cells};
+  std::map<std::pair<int, int>, std::size_t> index;
+  for (std::size_t i = 0; i < cells.size(); ++i) index[{cells[i].x, cells[i].y}] = i;
+  std::vector<int> depth(cells.size(), -1);
+  std::vector<bool> taken(cells.size(), false);
+  std::vector<std::vector<acslam::Cell>> pieces;
+  for (std::size_t seed = 0; seed < cells.size(); ++seed) {
+    if (taken[seed]) continue;
+    std::vector<acslam::Cell> piece;
+    std::vector<std::size_t> queue = {seed}, visited = {seed};
+    depth[seed] = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const std::size_t c = queue[q];
+      taken[c] = true;
+      piece.push_back(cells[c]);
+      if (depth[c] >= max_steps) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = index.find({cells[c].x + dx, cells[c].y + dy});
+          if (it == index.end() || taken[it->second] || depth[it->second] >= 0) continue;
+          depth[it->second] = depth[c] + 1;
+          queue.push_back(it->second);
+          visited.push_back(it->second);
+        }
+    }
+    for (std::size_t v : visited) depth[v] = -1;
+    pieces.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
+}  // namespace
+
+// The pieces of a split frontier, with the dense index, are the std::map version's: random
+// blobs and lines (repeated cells included), negative coordinates, and two cells so far apart
+// that the table falls back to the map.
+TEST(FrontierUtils, SplitCellsMatchesTheMapIndexedVersion) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<acslam::Cell> cells;
+    std::uniform_int_distribution<int> n_of(1, 400), span(1, trial % 3 == 0 ? 200 : 25), shift(-1000, 1000);
+    const int n = n_of(rng), sx = span(rng), sy = span(rng), ox = shift(rng), oy = shift(rng);
+    std::uniform_int_distribution<int> xs(0, sx), ys(0, sy);
+    for (int i = 0; i < n; ++i) {
+      if (trial % 4 == 1 && i > 0) {  // a random walk: long connected frontiers
+        const acslam::Cell& p = cells.back();
+        cells.push_back({p.x + std::uniform_int_distribution<int>(-1, 1)(rng), p.y + std::uniform_int_distribution<int>(-1, 1)(rng)});
+      } else {
+        cells.push_back({ox + xs(rng), oy + ys(rng)});
+      }
+    }
+    if (trial % 10 == 0) cells.push_back({ox + 3000000, oy - 2000000});
+    for (int steps : {0, 1, 3, 15}) {
+      const auto got = acslam::splitFrontierCells(cells, steps), want = splitReference(cells, steps);
+      ASSERT_EQ(got.size(), want.size()) << "trial " << trial << ", steps " << steps;
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        ASSERT_EQ(got[k].size(), want[k].size()) << "trial " << trial << ", piece " << k;
+        for (std::size_t j = 0; j < got[k].size(); ++j)
+          ASSERT_TRUE(got[k][j].x == want[k][j].x && got[k][j].y == want[k][j].y) << "trial " << trial << ", piece " << k;
+      }
     }
   }
 }

@@ -1,5 +1,7 @@
 #include "acslam/frontier_utils.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <map>
 
@@ -57,8 +59,29 @@ OccupancyThresholds thresholdsFrom(const ParamSet& params, const std::string& id
 
 std::vector<std::vector<Cell>> splitFrontierCells(const std::vector<Cell>& cells, int max_steps) {
   if (max_steps <= 0 || cells.empty()) return {cells};
-  std::map<std::pair<int, int>, std::size_t> index;
-  for (std::size_t i = 0; i < cells.size(); ++i) index[{cells[i].x, cells[i].y}] = i;
+  // cell -> its index (the last one for a repeated cell), dense over the cells' bounding box with
+  // a border of one, so that every neighbour lookup is one load (a std::map was 2 % of a run)
+  int x0 = cells[0].x, x1 = x0, y0 = cells[0].y, y1 = y0;
+  for (const Cell& c : cells) {
+    x0 = std::min(x0, c.x), x1 = std::max(x1, c.x);
+    y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+  }
+  const std::int64_t w = static_cast<std::int64_t>(x1) - x0 + 3, h = static_cast<std::int64_t>(y1) - y0 + 3;
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> dense;
+  std::map<std::pair<int, int>, std::size_t> sparse;  // a box too large for the dense table
+  const bool use_dense = w * h <= std::max<std::int64_t>(1 << 18, 64 * static_cast<std::int64_t>(cells.size()));
+  if (use_dense) dense.assign(static_cast<std::size_t>(w * h), kNone);
+  auto slot = [&](int x, int y) { return static_cast<std::size_t>((static_cast<std::int64_t>(y) - y0 + 1) * w + (x - x0 + 1)); };
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (use_dense) dense[slot(cells[i].x, cells[i].y)] = i;
+    else sparse[{cells[i].x, cells[i].y}] = i;
+  }
+  auto find = [&](int x, int y) -> std::size_t {
+    if (use_dense) return dense[slot(x, y)];  // a neighbour is within the border
+    const auto it = sparse.find({x, y});
+    return it == sparse.end() ? kNone : it->second;
+  };
   std::vector<int> depth(cells.size(), -1);
   std::vector<bool> taken(cells.size(), false);
   std::vector<std::vector<Cell>> pieces;
@@ -74,11 +97,11 @@ std::vector<std::vector<Cell>> splitFrontierCells(const std::vector<Cell>& cells
       if (depth[c] >= max_steps) continue;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          const auto it = index.find({cells[c].x + dx, cells[c].y + dy});
-          if (it == index.end() || taken[it->second] || depth[it->second] >= 0) continue;
-          depth[it->second] = depth[c] + 1;
-          queue.push_back(it->second);
-          visited.push_back(it->second);
+          const std::size_t n = find(cells[c].x + dx, cells[c].y + dy);
+          if (n == kNone || taken[n] || depth[n] >= 0) continue;
+          depth[n] = depth[c] + 1;
+          queue.push_back(n);
+          visited.push_back(n);
         }
     }
     for (std::size_t v : visited) depth[v] = -1;
