@@ -567,6 +567,44 @@ TEST(RrtFrontierDetector, NearestVertexIsTheLastOfLeastDistance) {
   EXPECT_EQ(RrtFrontierDetector::nearestVertex(bad, {0, 0}), plain(bad, {0, 0}));
 }
 
+// The bucket index gives the scan's vertex: trees grown one vertex at a time with queries in
+// between (inside the vertices' spread and far outside it), on a lattice (exact ties at every
+// distance), with duplicates and one-ulp near-ties, tiny and huge coordinates (the scan takes
+// over), a NaN vertex (likewise), and after clear().
+TEST(RrtFrontierDetector, VertexIndexFindsTheScansVertex) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 120; ++trial) {
+    const double scale = trial % 10 == 7 ? 1e-155 : trial % 10 == 8 ? 1e150 : 1.0;
+    const bool lattice = trial % 3 == 1;
+    std::uniform_real_distribution<double> U(-12.0, 12.0), far(-200.0, 200.0);
+    std::uniform_int_distribution<int> L(-20, 20);
+    RrtVertexIndex index(0.5);
+    std::vector<Point2D> tree;
+    const int n = 1 + (trial * 37) % 2500;
+    for (int i = 0; i < n; ++i) {
+      Point2D v = lattice ? Point2D{0.25 * L(rng), 0.25 * L(rng)} : Point2D{scale * U(rng), scale * U(rng)};
+      if (i > 0 && i % 17 == 0) v = tree[static_cast<std::size_t>(i) / 2];                      // a duplicate
+      if (i > 0 && i % 23 == 0) v = {std::nextafter(tree[0].x, 1e300), tree[0].y};               // one ulp off
+      if (trial == 9 && i == n / 2) v = {std::nan(""), 1.0};                                     // not finite
+      tree.push_back(v);
+      index.add(v, tree.size() - 1);
+      if (i % 7 == 0 || i == n - 1) {
+        for (int q = 0; q < 6; ++q) {
+          const Point2D p = q == 0   ? Point2D{scale * far(rng), scale * far(rng)}
+                            : lattice ? Point2D{0.125 * L(rng), 0.125 * L(rng)}
+                                      : Point2D{scale * U(rng), scale * U(rng)};
+          ASSERT_EQ(index.nearest(tree, p), RrtFrontierDetector::nearestVertex(tree, p))
+              << "trial " << trial << ", " << tree.size() << " vertices, query (" << p.x << ", " << p.y << ")";
+        }
+      }
+    }
+    index.clear();
+    tree.assign(1, {0.3, -0.2});
+    index.add(tree[0], 0);
+    EXPECT_EQ(index.nearest(tree, {5, 5}), 0u);
+  }
+}
+
 TEST(RrtFrontierDetector, WallsStopTheTreesAndSteerCapsTheStep) {
   GridMap m = halfKnown();
   for (int y = 0; y < 40; ++y) m.set(29, y, 100);  // a wall seals the unknown half off

@@ -12,6 +12,8 @@
 // generator is seeded from `seed` and the robot's index, so a run is deterministic.
 #pragma once
 
+#include <cstdint>
+
 #include <map>
 #include <random>
 #include <string>
@@ -20,6 +22,27 @@
 #include "acslam/grid_map.h"
 
 namespace acslam {
+
+// A bucket grid over a tree's vertices for RrtFrontierDetector::nearestVertex: the same vertex
+// as the scan over all of them, from the buckets near the query (a global tree grows to tens of
+// thousands of vertices; the scan was 7 % of a MEXP run).
+class RrtVertexIndex {
+ public:
+  explicit RrtVertexIndex(double cell = 0.5) : cell_(cell) {}
+  // tree[index] was appended (indices in order, from 0)
+  void add(const Point2D& p, std::size_t index);
+  void clear();
+  // The vertex of tree (whose vertices were all added) nearest to p, as nearestVertex(tree, p).
+  std::size_t nearest(const std::vector<Point2D>& tree, const Point2D& p) const;
+
+ private:
+  void rebuild();
+  double cell_;
+  int x0_ = 0, y0_ = 0, w_ = 0, h_ = 0;  // bucket coordinates of the grid's corner, its size
+  std::vector<std::vector<uint32_t>> buckets_;
+  std::vector<Point2D> points_;  // every vertex added, by index (to rebuild)
+  bool plain_ = false;           // a non-finite or far-off vertex: scan them all
+};
 
 class RrtFrontierDetector : public FrontierDetector {
  public:
@@ -41,11 +64,13 @@ class RrtFrontierDetector : public FrontierDetector {
  private:
   struct Trees {
     std::vector<Point2D> global, local;
+    RrtVertexIndex global_index, local_index;
     std::vector<Point2D> detected;
     std::mt19937 rng;
   };
   // One iteration of a tree; true when it detected a frontier point.
-  bool grow(const GridMap& map, std::vector<Point2D>& tree, double eta, std::mt19937& rng, Point2D* detected) const;
+  bool grow(const GridMap& map, std::vector<Point2D>& tree, RrtVertexIndex& index, double eta, std::mt19937& rng,
+            Point2D* detected) const;
 
   std::string map_ = "merged";
   OccupancyThresholds thr_;
