@@ -2,6 +2,7 @@
 // statistics, the UAV's waypoints and altitude, lawnmower coverage, determinism per seed.
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include <opencv2/core.hpp>
 
@@ -288,4 +289,32 @@ TEST(Faults, BadFaultsNameTheKeyAndValue) {
   EXPECT_EQ(f[0].type, Fault::Type::Unresponsive);
   EXPECT_DOUBLE_EQ(f[0].start + f[0].duration, 3.0);
   EXPECT_THROW(loadFaults(dir + "/none.yaml", w->spec.robots), WorldError);
+}
+
+// An agent whose sensors are off renders no frame and no scan, yet still moves and keeps its
+// odometry; the other agent's sensors are unaffected, and switching back on resumes them.
+TEST(Simulator, SensorsOffRenderNothingButTheAgentStillMoves) {
+  const auto w = worldFrom(room("  - {name: a, pose: [1.0, 2.5, 0.0]}\n  - {name: b, pose: [1.0, 1.5, 0.0]}\n"));
+  Simulator sim(*w);
+  int frames[2] = {0, 0}, scans[2] = {0, 0};
+  sim.onCamera([&](std::size_t i, const CameraFrame&) { ++frames[i]; });
+  sim.onScan([&](std::size_t i, const LaserScanData&) { ++scans[i]; });
+  EXPECT_TRUE(sim.sensorsEnabled(0));
+  sim.setSensorsEnabled(0, false);
+  EXPECT_FALSE(sim.sensorsEnabled(0));
+  for (int k = 0; k < 200; ++k) {
+    sim.setCommand(0, 0.3, 0.0);
+    sim.step();
+  }
+  EXPECT_EQ(frames[0], 0);
+  EXPECT_EQ(scans[0], 0);
+  EXPECT_GT(frames[1], 10);
+  EXPECT_GT(scans[1], 10);
+  EXPECT_GT(sim.truth(0).x, 1.4);
+  EXPECT_GT(sim.odometry(0).x, 0.4);
+  sim.setSensorsEnabled(0, true);
+  for (int k = 0; k < 100; ++k) sim.step();
+  EXPECT_GT(frames[0], 5);
+  EXPECT_GT(scans[0], 5);
+  EXPECT_THROW(sim.setSensorsEnabled(5, false), std::out_of_range);
 }
