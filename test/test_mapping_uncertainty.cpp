@@ -199,6 +199,88 @@ TEST(MergeGrids, AxisAlignedFastPathEqualsTheWalk) {
   EXPECT_EQ(grids_checked, 120);
 }
 
+namespace {
+// computeIou as the cell-by-cell loop it replaced: every cell centre looked up in every map.
+IouMap iouByLookup(const std::vector<const GridMap*>& m, int min_known, int occupied_from) {
+  double res = 0, x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const GridMap* g : m) {
+    res = std::max(res, g->resolution());
+    x0 = std::min(x0, g->origin().x);
+    y0 = std::min(y0, g->origin().y);
+    x1 = std::max(x1, g->origin().x + g->width() * g->resolution());
+    y1 = std::max(y1, g->origin().y + g->height() * g->resolution());
+  }
+  if (m.size() == 2 && min_known == 2) {
+    x0 = std::max(m[0]->origin().x, m[1]->origin().x);
+    y0 = std::max(m[0]->origin().y, m[1]->origin().y);
+    x1 = std::min(m[0]->origin().x + m[0]->width() * m[0]->resolution(), m[1]->origin().x + m[1]->width() * m[1]->resolution());
+    y1 = std::min(m[0]->origin().y + m[0]->height() * m[0]->resolution(), m[1]->origin().y + m[1]->height() * m[1]->resolution());
+  }
+  IouMap r;
+  if (x1 <= x0 || y1 <= y0) {
+    r.map = GridMap(0, 0, res);
+    return r;
+  }
+  const int w = static_cast<int>(std::floor((x1 - x0) / res + 1e-9)), h = static_cast<int>(std::floor((y1 - y0) / res + 1e-9));
+  r.map = GridMap(w, h, res, {x0, y0, 0.0}, GridMap::kUnknown);
+  long inter = 0, uni = 0, known = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double wx = x0 + (x + 0.5) * res, wy = y0 + (y + 0.5) * res;
+      int n_known = 0, n_occ = 0;
+      for (const GridMap* g : m) {
+        const double lx = (wx - g->origin().x) / g->resolution(), ly = (wy - g->origin().y) / g->resolution();
+        if (lx < 0 || ly < 0 || !g->inBounds(static_cast<int>(lx), static_cast<int>(ly))) continue;
+        const int8_t v = g->at(static_cast<int>(lx), static_cast<int>(ly));
+        if (v < 0) continue;
+        ++n_known;
+        n_occ += v >= occupied_from ? 1 : 0;
+      }
+      if (n_known < min_known) continue;
+      ++known;
+      r.map.set(x, y, n_occ == 0 ? GridMap::kFree : GridMap::kOccupied);
+      if (n_occ > 0) ++uni;
+      if (n_occ > 0 && n_occ == n_known) ++inter;
+    }
+  r.intersection_m2 = inter * (res * res);
+  r.union_m2 = uni * (res * res);
+  r.overlap_m2 = known * (res * res);
+  return r;
+}
+}  // namespace
+
+TEST(IouMap, PerRowAndColumnSamplingEqualsTheCellLookup) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> size(3, 50), value(0, 3), count(2, 4);
+  const int8_t values[4] = {-1, 0, 30, 70};
+  int cells = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<GridMap> maps;
+    const int n = count(rng);
+    for (int k = 0; k < n; ++k) {
+      // aligned, fractionally shifted and coarser grids (centres on and near cell boundaries)
+      const double res = (trial + k) % 4 == 3 ? 0.1 : 0.05;
+      const double frac = std::vector<double>{0.0, 0.5, 0.25, 1e-9}[static_cast<std::size_t>((trial * 3 + k) % 4)];
+      GridMap m(size(rng), size(rng), res, {(size(rng) - 25 + frac) * 0.05, (size(rng) - 25 - frac) * 0.05, 0.0}, -1);
+      for (int y = 0; y < m.height(); ++y)
+        for (int x = 0; x < m.width(); ++x) m.set(x, y, values[value(rng)]);
+      maps.push_back(std::move(m));
+    }
+    std::vector<const GridMap*> ptr;
+    for (const GridMap& m : maps) ptr.push_back(&m);
+    const int min_known = 2 + trial % (n - 1);
+    const IouMap got = computeIou(ptr, min_known, 65), want = iouByLookup(ptr, min_known, 65);
+    ASSERT_EQ(got.map.width(), want.map.width()) << "trial " << trial;
+    ASSERT_EQ(got.map.height(), want.map.height()) << "trial " << trial;
+    EXPECT_TRUE(got.map.data() == want.map.data()) << "trial " << trial;
+    EXPECT_EQ(got.intersection_m2, want.intersection_m2) << "trial " << trial;
+    EXPECT_EQ(got.union_m2, want.union_m2) << "trial " << trial;
+    EXPECT_EQ(got.overlap_m2, want.overlap_m2) << "trial " << trial;
+    cells += got.map.width() * got.map.height();
+  }
+  EXPECT_GT(cells, 10000);  // the trials overlap: most compare real cells
+}
+
 TEST(DOptimality, HandComputedMatrices) {
   EXPECT_NEAR(dOptimality(Matrix6d::Identity()), 1.0, 1e-12);
   EXPECT_NEAR(dOptimality(2.0 * Matrix6d::Identity()), 2.0, 1e-12);

@@ -25,15 +25,6 @@ inline int classify(int8_t v, int occupied_from) {
   return v >= occupied_from ? 1 : 0;
 }
 
-// Sample by truncation of the world point (no TF: the grids share a frame).
-inline int8_t sampleTrunc(const GridMap& m, double wx, double wy) {
-  const double lx = (wx - m.origin().x) / m.resolution(), ly = (wy - m.origin().y) / m.resolution();
-  if (lx < 0 || ly < 0) return GridMap::kUnknown;
-  const int x = static_cast<int>(lx), y = static_cast<int>(ly);
-  if (!m.inBounds(x, y)) return GridMap::kUnknown;
-  return m.at(x, y);
-}
-
 }  // namespace
 
 GridMap mergeGrids(const std::vector<GridInFrame>& grids, double resolution, int occupied_from) {
@@ -104,10 +95,13 @@ GridMap mergeGrids(const std::vector<GridInFrame>& grids, double resolution, int
           const int x_end = static_cast<int>(std::max(0.0, std::min<double>(w, mw - cu0)));
           if (x_begin >= x_end) continue;
           const int8_t* src = &md[static_cast<std::size_t>(cv) * static_cast<std::size_t>(mw) + static_cast<std::size_t>(cu0 + x_begin)];
+          // The rule below as a maximum: the output holds only -1 < 0 < 100 (unknown, free,
+          // occupied), the order of precedence, so the loop has no branches and vectorises.
+          const int8_t occ = static_cast<int8_t>(std::clamp(occupied_from, -128, 127));
           for (int x = x_begin; x < x_end; ++x, ++src) {
-            const int k = classify(*src, occupied_from);
-            if (k == 1) row[x] = GridMap::kOccupied;
-            else if (k == 0 && row[x] != GridMap::kOccupied) row[x] = GridMap::kFree;
+            const int8_t v = *src;
+            const int8_t k = v < 0 ? GridMap::kUnknown : v >= occ && occupied_from <= 127 ? GridMap::kOccupied : GridMap::kFree;
+            row[x] = std::max(row[x], k);
           }
           continue;
         }
@@ -165,15 +159,36 @@ IouMap computeIou(const std::vector<const GridMap*>& maps, int min_known, int oc
   const int w = static_cast<int>(std::floor((x1 - x0) / res + 1e-9));
   const int h = static_cast<int>(std::floor((y1 - y0) / res + 1e-9));
   r.map = GridMap(w, h, res, {x0, y0, 0.0}, GridMap::kUnknown);
-  long inter = 0, uni = 0, known = 0;
-  for (int y = 0; y < h; ++y)
+  // Each cell samples every map at its centre (the authors' code samples the corner by
+  // truncation, which rounding sends into the neighbouring cell when the grids are aligned).
+  // The centre's x depends only on the column and its y only on the row, so each map's cell
+  // column is found once per output column and its cell row once per output row, with the
+  // same arithmetic as a lookup of the centre: (centre - origin) / resolution, truncated; -1
+  // outside the map (the grids share a frame: no transform).
+  const std::size_t nm = m.size();
+  std::vector<int> col(nm * static_cast<std::size_t>(w));
+  for (std::size_t i = 0; i < nm; ++i)
     for (int x = 0; x < w; ++x) {
-      // the cell centre (the authors' code samples the corner by truncation, which rounding
-      // sends into the neighbouring cell when the grids are aligned)
-      const double wx = x0 + (x + 0.5) * res, wy = y0 + (y + 0.5) * res;
+      const double wx = x0 + (x + 0.5) * res;
+      const double lx = (wx - m[i]->origin().x) / m[i]->resolution();
+      const int cx = lx < 0 ? -1 : static_cast<int>(lx);
+      col[i * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = cx < m[i]->width() ? cx : -1;
+    }
+  std::vector<const int8_t*> row_of(nm);
+  long inter = 0, uni = 0, known = 0;
+  for (int y = 0; y < h; ++y) {
+    const double wy = y0 + (y + 0.5) * res;
+    for (std::size_t i = 0; i < nm; ++i) {
+      const double ly = (wy - m[i]->origin().y) / m[i]->resolution();
+      const int cy = ly < 0 ? -1 : static_cast<int>(ly);
+      row_of[i] = cy >= 0 && cy < m[i]->height() ? &m[i]->data()[static_cast<std::size_t>(cy) * static_cast<std::size_t>(m[i]->width())] : nullptr;
+    }
+    for (int x = 0; x < w; ++x) {
       int n_known = 0, n_occ = 0;
-      for (const GridMap* g : m) {
-        const int k = classify(sampleTrunc(*g, wx, wy), occupied_from);
+      for (std::size_t i = 0; i < nm; ++i) {
+        const int cx = col[i * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+        if (!row_of[i] || cx < 0) continue;
+        const int k = classify(row_of[i][cx], occupied_from);
         if (k < 0) continue;
         ++n_known;
         n_occ += k;
@@ -188,6 +203,7 @@ IouMap computeIou(const std::vector<const GridMap*>& maps, int min_known, int oc
         if (n_occ == n_known) ++inter;
       }
     }
+  }
   const double a = res * res;
   r.intersection_m2 = inter * a;
   r.union_m2 = uni * a;
