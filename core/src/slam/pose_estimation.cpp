@@ -23,20 +23,29 @@ std::vector<int> inliersOf(const Eigen::Isometry3d& T, const std::vector<Eigen::
   return in;
 }
 
-}  // namespace
+int countInliers(const Eigen::Isometry3d& T, const std::vector<Eigen::Vector3d>& src,
+                 const std::vector<Eigen::Vector3d>& dst, double thr2) {
+  int n = 0;
+  for (std::size_t i = 0; i < src.size(); ++i)
+    if ((T * src[i] - dst[i]).squaredNorm() <= thr2) ++n;
+  return n;
+}
 
-bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, Eigen::Isometry3d* T) {
-  const std::size_t n = src.size();
-  if (n < 3 || dst.size() != n) return false;
+// Kabsch over n pairs given by index (idx = nullptr: 0 .. n-1), so that RANSAC's minimal
+// samples need no copies.
+bool kabschOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, const int* idx,
+              std::size_t n, Eigen::Isometry3d* T) {
+  if (n < 3) return false;
+  auto at = [idx](std::size_t i) { return idx ? static_cast<std::size_t>(idx[i]) : i; };
   Eigen::Vector3d ms = Eigen::Vector3d::Zero(), md = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
-    ms += src[i];
-    md += dst[i];
+    ms += src[at(i)];
+    md += dst[at(i)];
   }
   ms /= static_cast<double>(n);
   md /= static_cast<double>(n);
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) H += (src[i] - ms) * (dst[i] - md).transpose();
+  for (std::size_t i = 0; i < n; ++i) H += (src[at(i)] - ms) * (dst[at(i)] - md).transpose();
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   // degenerate (collinear or coincident) samples have two tiny singular values
   if (svd.singularValues()(1) < 1e-9 * std::max(1.0, svd.singularValues()(0))) return false;
@@ -47,6 +56,13 @@ bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Ve
   T->linear() = R;
   T->translation() = md - R * ms;
   return true;
+}
+
+}  // namespace
+
+bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, Eigen::Isometry3d* T) {
+  if (dst.size() != src.size()) return false;
+  return kabschOf(src, dst, nullptr, src.size(), T);
 }
 
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
@@ -66,11 +82,12 @@ RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const
     const int a = pick(rng), b = pick(rng), c = pick(rng);
     if (a == b || b == c || a == c) continue;
     Eigen::Isometry3d T;
-    if (!kabsch({src[a], src[b], src[c]}, {dst[a], dst[b], dst[c]}, &T)) continue;
-    // the sample itself must be consistent (rigid distances)
-    std::vector<int> in = inliersOf(T, src, dst, thr2);
-    if (in.size() > best_in.size()) {
-      best_in = std::move(in);
+    const int sample[3] = {a, b, c};
+    if (!kabschOf(src, dst, sample, 3, &T)) continue;
+    // the sample itself must be consistent (rigid distances); the inliers are listed only
+    // for a new best
+    if (countInliers(T, src, dst, thr2) > static_cast<int>(best_in.size())) {
+      best_in = inliersOf(T, src, dst, thr2);
       best_T = T;
       const double w = static_cast<double>(best_in.size()) / n;
       const double miss = 1.0 - w * w * w;
@@ -84,13 +101,8 @@ RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const
   }
   // Refinement: re-fit on the inliers and re-select, a few times.
   for (int r = 0; r < 3; ++r) {
-    std::vector<Eigen::Vector3d> s, d;
-    for (int i : best_in) {
-      s.push_back(src[static_cast<std::size_t>(i)]);
-      d.push_back(dst[static_cast<std::size_t>(i)]);
-    }
     Eigen::Isometry3d T;
-    if (!kabsch(s, d, &T)) break;
+    if (!kabschOf(src, dst, best_in.data(), best_in.size(), &T)) break;
     std::vector<int> in = inliersOf(T, src, dst, thr2);
     best_T = T;
     if (in.size() == best_in.size()) {
