@@ -156,6 +156,17 @@ void SpanningTreeUtility::prepare(const PoseGraphView& g, bool cull, Prepared& o
     out.base_edges.push_back({a->second, b->second, edgeInformationDopt(e.information)});
   }
   if (cull) buildBlocks(g.points, out.blocks);
+  out.observers.clear();
+  out.observer_begin.clear();
+  out.observer_begin.reserve(g.points.size() + 1);
+  out.positions.clear();
+  out.positions.reserve(g.points.size());
+  for (const auto& mp : g.points) {
+    out.positions.push_back(mp.position);
+    out.observer_begin.push_back(out.observers.size());
+    out.observers.insert(out.observers.end(), mp.observed_by.begin(), mp.observed_by.end());
+  }
+  out.observer_begin.push_back(out.observers.size());
 }
 
 SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const ExplorationContext& context,
@@ -236,7 +247,7 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
       const double hi_x = t.x() + (wedge ? std::min(D, std::max({0.0, cx1, cx2})) : D) + kMargin;
       const double lo_y = t.y() + (wedge ? std::max(-D, std::min({0.0, cy1, cy2})) : -D) - kMargin;
       const double hi_y = t.y() + (wedge ? std::min(D, std::max({0.0, cy1, cy2})) : D) + kMargin;
-      const std::size_t n_points = g->points.size();
+      const std::size_t n_points = prep.positions.size();
       for (std::size_t begin = 0; begin < n_points; begin += kBlockPoints) {
         if (blocks) {
           const Box& bx = (*blocks)[begin / kBlockPoints];
@@ -244,8 +255,7 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
         }
         const std::size_t end = std::min(n_points, begin + kBlockPoints);
         for (std::size_t pi = begin; pi < end; ++pi) {
-          const auto& mp = g->points[pi];
-          const Eigen::Vector3d d = mp.position - t;
+          const Eigen::Vector3d d = prep.positions[pi] - t;
           if (std::fabs(d.x()) > max_depth_ || std::fabs(d.y()) > max_depth_) continue;
           // (culling only) cheap planar pre-tests of the depth and the image column below, with
           // a margin so that they only drop points the exact tests drop too
@@ -267,7 +277,8 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
               0.0;  // -[pc]x
           const Eigen::Matrix<double, 2, 6> J = -jp * js;
           const Matrix6d jtj = J.transpose() * J;
-          for (int kf : mp.observed_by) {
+          for (std::size_t oi = prep.observer_begin[pi], oe = prep.observer_begin[pi + 1]; oi < oe; ++oi) {
+            const int kf = prep.observers[oi];
             if (kf != last_kf || last_slot == std::numeric_limits<std::size_t>::max()) {
               auto it = slot_of.find(kf);
               if (it == slot_of.end()) {

@@ -73,6 +73,12 @@ class SpanningTreeUtility : public UtilityFunction {
     int newest = 0;
     std::vector<WeightedEdge> base_edges;
     std::vector<Box> blocks;
+    // every point's observers, flattened: point i's are observers[observer_begin[i] ..
+    // observer_begin[i + 1]) (one pass over the points' own vectors per call instead of one
+    // per candidate and node)
+    std::vector<int> observers;
+    std::vector<std::size_t> observer_begin;
+    std::vector<Eigen::Vector3d> positions;  // the points' positions, packed (half the stride)
     bool cull = true;
   };
   Prepared prepared_;
