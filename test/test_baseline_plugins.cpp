@@ -222,11 +222,12 @@ TEST(SpanningTreeUtility, KnownFrontierAddsNoEdgesAndLostScoresZero) {
   EXPECT_EQ(c[0].utility, 0.0);
 }
 
-TEST(SpanningTreeUtility, SkippingPointBlocksOutsideTheFrustumChangesNothing) {
+TEST(SpanningTreeUtility, SkippingPointsOutsideTheFrustumChangesNothing) {
   // 60 keyframes of 150 points each, scattered over a 16 x 16 m floor: keyframe k's points lie
-  // within 1 m of a random spot (its blocks' boxes are small), and every 7th keyframe's are spread over the whole floor (so
-  // that their blocks cover everything and are never skipped). Candidates in every direction,
-  // paths of 1 - 12 m. Culled and full visits must give the same graph, bit for bit.
+  // within 1 m of a random spot, and every 7th keyframe's are spread over the whole floor (so
+  // that consecutive points fall in cells far apart). A few points have a non-finite
+  // coordinate (the grid cannot place them; the exact tests keep some). Candidates in every
+  // direction, paths of 1 - 12 m. Culled and full visits must give the same graph, bit for bit.
   GraphScene s;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-8.0, 8.0), near(-1.0, 1.0), h(0.0, 0.6);
@@ -250,6 +251,15 @@ TEST(SpanningTreeUtility, SkippingPointBlocksOutsideTheFrustumChangesNothing) {
       p.observed_by = {10 + k};
       if (i % 3 == 0) p.observed_by.push_back(10 + (k + 1) % 60);
       s.graph.points.push_back(p);
+    }
+    if (k % 20 == 5) {
+      const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3d& q : {Eigen::Vector3d(nan, cy, 0.3), Eigen::Vector3d(cx, cy, nan), Eigen::Vector3d(inf, cy, 0.3)}) {
+        PoseGraphView::MapPoint p;
+        p.position = q;
+        p.observed_by = {10 + k};
+        s.graph.points.push_back(p);
+      }
     }
   }
   s.map = GridMap(200, 200, 0.1, {-10, -10, 0});  // all unknown: sigma = 1 everywhere

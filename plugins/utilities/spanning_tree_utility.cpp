@@ -108,29 +108,48 @@ void SpanningTreeUtility::onInitialize() {
   if (full_covisible_ < 1) full_covisible_ = 1;
 }
 
-void SpanningTreeUtility::buildBlocks(const std::vector<PoseGraphView::MapPoint>& points, std::vector<Box>& out) {
-  out.clear();
-  out.reserve((points.size() + kBlockPoints - 1) / kBlockPoints);
-  for (std::size_t b = 0; b < points.size(); b += kBlockPoints) {
-    const std::size_t e = std::min(points.size(), b + kBlockPoints);
-    Box box{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-            -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-    for (std::size_t i = b; i < e; ++i) {
-      const Eigen::Vector3d& q = points[i].position;
-      // a non-finite coordinate makes the box cover everything: such a block is never skipped
-      // (a NaN z projects to NaN, which the exact tests keep)
-      if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) {
-        box = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-               std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-        break;
-      }
-      box.min_x = std::min(box.min_x, q.x());
-      box.min_y = std::min(box.min_y, q.y());
-      box.max_x = std::max(box.max_x, q.x());
-      box.max_y = std::max(box.max_y, q.y());
+void SpanningTreeUtility::buildGrid(const std::vector<Eigen::Vector3d>& points, PointGrid& out) {
+  out.begin.clear();
+  out.points.clear();
+  out.unbounded.clear();
+  out.w = out.h = 0;
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (const Eigen::Vector3d& q : points)
+    if (std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z())) {
+      x0 = std::min(x0, q.x());
+      y0 = std::min(y0, q.y());
+      x1 = std::max(x1, q.x());
+      y1 = std::max(y1, q.y());
     }
-    out.push_back(box);
+  out.mark.assign((points.size() + 63) / 64, 0);
+  std::vector<uint32_t> cell_of(points.size(), std::numeric_limits<uint32_t>::max());
+  if (x1 >= x0) {
+    out.x0 = x0;
+    out.y0 = y0;
+    out.cell = kCellSize;
+    // (cells of the extent, at most kMaxCells; + 1 for the far edge)
+    while ((std::floor((x1 - x0) / out.cell) + 1) * (std::floor((y1 - y0) / out.cell) + 1) > static_cast<double>(kMaxCells))
+      out.cell *= 2;
+    out.w = static_cast<int>(std::floor((x1 - x0) / out.cell)) + 1;
+    out.h = static_cast<int>(std::floor((y1 - y0) / out.cell)) + 1;
+    out.begin.assign(static_cast<std::size_t>(out.w) * static_cast<std::size_t>(out.h) + 1, 0);
   }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d& q = points[i];
+    if (!(std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()))) {
+      out.unbounded.push_back(static_cast<uint32_t>(i));
+      continue;
+    }
+    const int cx = std::min(out.w - 1, std::max(0, static_cast<int>(std::floor((q.x() - out.x0) / out.cell))));
+    const int cy = std::min(out.h - 1, std::max(0, static_cast<int>(std::floor((q.y() - out.y0) / out.cell))));
+    cell_of[i] = static_cast<uint32_t>(cy * out.w + cx);
+    ++out.begin[cell_of[i] + 1];
+  }
+  for (std::size_t c = 1; c < out.begin.size(); ++c) out.begin[c] += out.begin[c - 1];
+  out.points.resize(out.begin.empty() ? 0 : out.begin.back());
+  std::vector<uint32_t> fill(out.begin.begin(), out.begin.end());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (cell_of[i] != std::numeric_limits<uint32_t>::max()) out.points[fill[cell_of[i]]++] = static_cast<uint32_t>(i);
 }
 
 SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinate(const ExplorationContext& context,
@@ -143,7 +162,6 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinate(const Explora
 void SpanningTreeUtility::prepare(const PoseGraphView& g, bool cull, Prepared& out) {
   out.index.clear();
   out.base_edges.clear();
-  out.blocks.clear();
   out.newest = 0;
   out.cull = cull;
   for (std::size_t i = 0; i < g.nodes.size(); ++i) {
@@ -155,7 +173,6 @@ void SpanningTreeUtility::prepare(const PoseGraphView& g, bool cull, Prepared& o
     if (a == out.index.end() || b == out.index.end()) continue;
     out.base_edges.push_back({a->second, b->second, edgeInformationDopt(e.information)});
   }
-  if (cull) buildBlocks(g.points, out.blocks);
   out.observers.clear();
   out.observer_begin.clear();
   out.observer_begin.reserve(g.points.size() + 1);
@@ -167,6 +184,7 @@ void SpanningTreeUtility::prepare(const PoseGraphView& g, bool cull, Prepared& o
     out.observers.insert(out.observers.end(), mp.observed_by.begin(), mp.observed_by.end());
   }
   out.observer_begin.push_back(out.observers.size());
+  if (cull) buildGrid(out.positions, out.grid);
 }
 
 SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const ExplorationContext& context,
@@ -178,7 +196,7 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
   if (!g || g->nodes.empty()) return h;
   const auto& index = prep.index;
   const int newest = prep.newest;
-  const std::vector<Box>* blocks = prep.cull ? &prep.blocks : nullptr;
+  const bool cull = prep.cull;
   h.nodes = static_cast<int>(g->nodes.size());
   h.edges = prep.base_edges;
   if (g->edges.empty()) return h;
@@ -232,8 +250,8 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
       std::size_t last_slot = std::numeric_limits<std::size_t>::max();
       // Where a point can pass the tests below: within max_depth in x and y, and in the planar
       // footprint of the frustum, the triangle from the camera to the far corners at depth
-      // max_depth (optical x in [-cx, width - cx) / fx times the depth). Blocks whose box misses
-      // it (with a margin against rounding) hold no such point.
+      // max_depth (optical x in [-cx, width - cx) / fx times the depth). Only the points in the
+      // grid cells overlapping its box (with a margin against rounding) can pass.
       const double fwd_x = R(0, 2), fwd_y = R(1, 2), right_x = R(0, 0), right_y = R(1, 0);
       const double a = -cam.cx / cam.fx, b = (cam.width - cam.cx) / cam.fx, D = max_depth_;
       const double cx1 = D * (fwd_x + a * right_x), cy1 = D * (fwd_y + a * right_y);
@@ -247,50 +265,82 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
       const double hi_x = t.x() + (wedge ? std::min(D, std::max({0.0, cx1, cx2})) : D) + kMargin;
       const double lo_y = t.y() + (wedge ? std::max(-D, std::min({0.0, cy1, cy2})) : -D) - kMargin;
       const double hi_y = t.y() + (wedge ? std::min(D, std::max({0.0, cy1, cy2})) : D) + kMargin;
-      const std::size_t n_points = prep.positions.size();
-      for (std::size_t begin = 0; begin < n_points; begin += kBlockPoints) {
-        if (blocks) {
-          const Box& bx = (*blocks)[begin / kBlockPoints];
-          if (bx.max_x < lo_x || bx.min_x > hi_x || bx.max_y < lo_y || bx.min_y > hi_y) continue;
-        }
-        const std::size_t end = std::min(n_points, begin + kBlockPoints);
-        for (std::size_t pi = begin; pi < end; ++pi) {
-          const Eigen::Vector3d d = prep.positions[pi] - t;
-          if (std::fabs(d.x()) > max_depth_ || std::fabs(d.y()) > max_depth_) continue;
-          // (culling only) cheap planar pre-tests of the depth and the image column below, with
-          // a margin so that they only drop points the exact tests drop too
-          const double zq = fwd_x * d.x() + fwd_y * d.y(), xq = right_x * d.x() + right_y * d.y();
-          const bool pre = blocks && std::isfinite(d.z());  // a NaN z: the exact tests keep the point
-          if (pre && (zq <= 1e-6 - kPreMargin || zq > D + kPreMargin)) continue;
-          if (pre && lateral && (xq < a * zq - kPreMargin * (1.0 + std::fabs(a)) || xq > b * zq + kPreMargin * (1.0 + std::fabs(b)))) continue;
-          const Eigen::Vector3d pc = R.transpose() * d;
-          const double z = pc.z();
-          if (z <= 1e-6 || z > max_depth_) continue;
-          const double u = cam.fx * pc.x() / z + cam.cx, v = cam.fy * pc.y() / z + cam.cy;
-          if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
-          Eigen::Matrix<double, 2, 3> jp;
-          jp << cam.fx / z, 0.0, -cam.fx * pc.x() / (z * z), 0.0, cam.fy / z,
-              -cam.fy * pc.y() / (z * z);
-          Eigen::Matrix<double, 3, 6> js;
-          js.leftCols<3>().setIdentity();
-          js.rightCols<3>() << 0.0, pc.z(), -pc.y(), -pc.z(), 0.0, pc.x(), pc.y(), -pc.x(),
-              0.0;  // -[pc]x
-          const Eigen::Matrix<double, 2, 6> J = -jp * js;
-          const Matrix6d jtj = J.transpose() * J;
-          for (std::size_t oi = prep.observer_begin[pi], oe = prep.observer_begin[pi + 1]; oi < oe; ++oi) {
-            const int kf = prep.observers[oi];
-            if (kf != last_kf || last_slot == std::numeric_limits<std::size_t>::max()) {
-              auto it = slot_of.find(kf);
-              if (it == slot_of.end()) {
-                it = slot_of.emplace(kf, info.size()).first;
-                info.push_back(Matrix6d::Zero());
-                count.push_back(0);
-              }
-              last_kf = kf;
-              last_slot = it->second;
+      auto visit = [&](std::size_t pi) {
+        const Eigen::Vector3d d = prep.positions[pi] - t;
+        if (std::fabs(d.x()) > max_depth_ || std::fabs(d.y()) > max_depth_) return;
+        // (culling only) cheap planar pre-tests of the depth and the image column below, with
+        // a margin so that they only drop points the exact tests drop too
+        const double zq = fwd_x * d.x() + fwd_y * d.y(), xq = right_x * d.x() + right_y * d.y();
+        const bool pre = cull && std::isfinite(d.z());  // a NaN z: the exact tests keep the point
+        if (pre && (zq <= 1e-6 - kPreMargin || zq > D + kPreMargin)) return;
+        if (pre && lateral && (xq < a * zq - kPreMargin * (1.0 + std::fabs(a)) || xq > b * zq + kPreMargin * (1.0 + std::fabs(b)))) return;
+        const Eigen::Vector3d pc = R.transpose() * d;
+        const double z = pc.z();
+        if (z <= 1e-6 || z > max_depth_) return;
+        const double u = cam.fx * pc.x() / z + cam.cx, v = cam.fy * pc.y() / z + cam.cy;
+        if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) return;
+        Eigen::Matrix<double, 2, 3> jp;
+        jp << cam.fx / z, 0.0, -cam.fx * pc.x() / (z * z), 0.0, cam.fy / z,
+            -cam.fy * pc.y() / (z * z);
+        Eigen::Matrix<double, 3, 6> js;
+        js.leftCols<3>().setIdentity();
+        js.rightCols<3>() << 0.0, pc.z(), -pc.y(), -pc.z(), 0.0, pc.x(), pc.y(), -pc.x(),
+            0.0;  // -[pc]x
+        const Eigen::Matrix<double, 2, 6> J = -jp * js;
+        const Matrix6d jtj = J.transpose() * J;
+        for (std::size_t oi = prep.observer_begin[pi], oe = prep.observer_begin[pi + 1]; oi < oe; ++oi) {
+          const int kf = prep.observers[oi];
+          if (kf != last_kf || last_slot == std::numeric_limits<std::size_t>::max()) {
+            auto it = slot_of.find(kf);
+            if (it == slot_of.end()) {
+              it = slot_of.emplace(kf, info.size()).first;
+              info.push_back(Matrix6d::Zero());
+              count.push_back(0);
             }
-            info[last_slot] += jtj;
-            ++count[last_slot];
+            last_kf = kf;
+            last_slot = it->second;
+          }
+          info[last_slot] += jtj;
+          ++count[last_slot];
+        }
+      };
+      const PointGrid& pg = prep.grid;
+      const bool finite_box = std::isfinite(lo_x) && std::isfinite(hi_x) && std::isfinite(lo_y) && std::isfinite(hi_y);
+      if (!cull || !finite_box) {
+        for (std::size_t pi = 0; pi < prep.positions.size(); ++pi) visit(pi);
+      } else {
+        // mark the points of the cells the footprint's box overlaps (a point in [lo, hi] lies
+        // in a cell between lo's and hi's: floor of a rounded difference is monotonic), then
+        // visit the marked ones in index order
+        std::size_t first = std::numeric_limits<std::size_t>::max(), last = 0;
+        // the points of a list, ascending: the words they touch span its first and last
+        auto markAll = [&](const uint32_t* p, const uint32_t* e) {
+          if (p == e) return;
+          first = std::min<std::size_t>(first, *p >> 6);
+          last = std::max<std::size_t>(last, e[-1] >> 6);
+          for (; p != e; ++p) pg.mark[*p >> 6] |= uint64_t{1} << (*p & 63);
+        };
+        markAll(pg.unbounded.data(), pg.unbounded.data() + pg.unbounded.size());
+        if (pg.w > 0 && hi_x >= pg.x0 && hi_y >= pg.y0) {
+          const double fx0 = std::floor((lo_x - pg.x0) / pg.cell), fx1 = std::floor((hi_x - pg.x0) / pg.cell);
+          const double fy0 = std::floor((lo_y - pg.y0) / pg.cell), fy1 = std::floor((hi_y - pg.y0) / pg.cell);
+          if (fx0 < pg.w && fy0 < pg.h) {
+            const int cx0 = static_cast<int>(std::max(0.0, fx0)), cx1 = static_cast<int>(std::min<double>(pg.w - 1, fx1));
+            const int cy0 = static_cast<int>(std::max(0.0, fy0)), cy1 = static_cast<int>(std::min<double>(pg.h - 1, fy1));
+            for (int cy = cy0; cy <= cy1; ++cy)
+              for (int cx = cx0; cx <= cx1; ++cx) {
+                const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(pg.w) + static_cast<std::size_t>(cx);
+                markAll(pg.points.data() + pg.begin[c], pg.points.data() + pg.begin[c + 1]);
+              }
+          }
+        }
+        for (std::size_t wi = first; wi <= last && first != std::numeric_limits<std::size_t>::max(); ++wi) {
+          uint64_t bits = pg.mark[wi];
+          pg.mark[wi] = 0;
+          while (bits) {
+            const int bit = __builtin_ctzll(bits);
+            bits &= bits - 1;
+            visit((wi << 6) + static_cast<std::size_t>(bit));
           }
         }
       }

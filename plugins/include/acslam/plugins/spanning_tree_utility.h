@@ -12,6 +12,7 @@
 // LOST or a graph without edges: U = 0 for every candidate.
 #pragma once
 
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 
@@ -48,13 +49,14 @@ class SpanningTreeUtility : public UtilityFunction {
     std::vector<WeightedEdge> edges;
     int new_nodes = 0, covisibility_edges = 0;
   };
-  // The map points are visited in blocks of kBlockPoints consecutive points; a block whose
-  // planar bounding box misses a hallucinated node's frustum is skipped whole, and a point
-  // outside the frustum's planar footprint is dropped before it is projected. The points that
-  // remain are visited in the same order, so the result is bit-identical to projecting every
-  // point (cull = false, for tests).
+  // The map points are bucketed in a planar grid of kCellSize cells; only the points in the
+  // cells that overlap a hallucinated node's frustum footprint are visited, and a point outside
+  // that footprint is dropped before it is projected. The points that remain are visited in
+  // their order in the graph, so the result is bit-identical to projecting every point
+  // (cull = false, for tests).
   Hallucinated hallucinate(const ExplorationContext& context, const GoalCandidate& candidate, bool cull = true) const;
-  static constexpr std::size_t kBlockPoints = 64;
+  static constexpr double kCellSize = 0.5;  // m (grown when the points span more than kMaxCells cells)
+  static constexpr std::size_t kMaxCells = std::size_t{1} << 22;
 
  protected:
   void onInitialize() override;
@@ -63,16 +65,24 @@ class SpanningTreeUtility : public UtilityFunction {
   std::string map_ = "local";
   double node_spacing_ = 3.0, sigma_radius_ = 0.5, max_depth_ = 3.0, epsilon_ = 1e-3;
   int min_covisible_ = 60, full_covisible_ = 160;
-  struct Box {
-    double min_x, min_y, max_x, max_y;
+  // The points by planar cell: cell (cx, cy) (row-major, cx = floor((x - x0) / cell)) holds
+  // the indices, ascending, of the finite points in it; points with a non-finite coordinate
+  // (which the exact tests may keep) are in `unbounded` and always visited.
+  struct PointGrid {
+    double x0 = 0, y0 = 0, cell = kCellSize;
+    int w = 0, h = 0;
+    std::vector<uint32_t> begin;   // w * h + 1 offsets into points
+    std::vector<uint32_t> points;
+    std::vector<uint32_t> unbounded;
+    mutable std::vector<uint64_t> mark;  // scratch: one bit per point, the points to visit
   };
   // what every candidate of one score() call shares: node index by keyframe id, the newest
-  // node, the graph's own edges with their weights, the point blocks' planar bounding boxes
+  // node, the graph's own edges with their weights, the points' grid
   struct Prepared {
     std::unordered_map<int, int> index;
     int newest = 0;
     std::vector<WeightedEdge> base_edges;
-    std::vector<Box> blocks;
+    PointGrid grid;
     // every point's observers, flattened: point i's are observers[observer_begin[i] ..
     // observer_begin[i + 1]) (one pass over the points' own vectors per call instead of one
     // per candidate and node)
@@ -85,7 +95,7 @@ class SpanningTreeUtility : public UtilityFunction {
   static void prepare(const PoseGraphView& g, bool cull, Prepared& out);
   Hallucinated hallucinateWith(const ExplorationContext& context, const GoalCandidate& candidate,
                                const Prepared& prep) const;
-  static void buildBlocks(const std::vector<PoseGraphView::MapPoint>& points, std::vector<Box>& out);
+  static void buildGrid(const std::vector<Eigen::Vector3d>& points, PointGrid& out);
 };
 
 }  // namespace acslam
