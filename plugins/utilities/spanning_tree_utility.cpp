@@ -327,9 +327,31 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
           if (fx0 < pg.w && fy0 < pg.h) {
             const int cx0 = static_cast<int>(std::max(0.0, fx0)), cx1 = static_cast<int>(std::min<double>(pg.w - 1, fx1));
             const int cy0 = static_cast<int>(std::max(0.0, fy0)), cy1 = static_cast<int>(std::min<double>(pg.h - 1, fy1));
+            // A cell whose four corners (the cell grown by kCellGrow against rounding) all fail
+            // one of the planar pre-tests by more than kCellSlack holds only points that fail
+            // it: each test is linear in the point, so over the cell it is extreme at a corner.
+            constexpr double kCellGrow = 1e-6, kCellSlack = 1e-6;
+            const double ma = kPreMargin * (1.0 + std::fabs(a)) + kCellSlack, mb = kPreMargin * (1.0 + std::fabs(b)) + kCellSlack;
+            // (the pre-tests apply to points of finite depth: not with a non-finite camera height)
+            const bool cell_tests = std::isfinite(t.z());
+            auto outside = [&](int cx, int cy) {
+              if (!cell_tests) return false;
+              bool behind = true, beyond = true, left = lateral, right = lateral;
+              for (int k = 0; k < 4; ++k) {
+                const double X = pg.x0 + (cx + (k & 1)) * pg.cell + ((k & 1) ? kCellGrow : -kCellGrow) - t.x();
+                const double Y = pg.y0 + (cy + (k >> 1)) * pg.cell + ((k >> 1) ? kCellGrow : -kCellGrow) - t.y();
+                const double zq = fwd_x * X + fwd_y * Y, xq = right_x * X + right_y * Y;
+                behind = behind && zq <= 1e-6 - kPreMargin - kCellSlack;
+                beyond = beyond && zq > D + kPreMargin + kCellSlack;
+                left = left && xq < a * zq - ma;
+                right = right && xq > b * zq + mb;
+              }
+              return behind || beyond || left || right;
+            };
             for (int cy = cy0; cy <= cy1; ++cy)
               for (int cx = cx0; cx <= cx1; ++cx) {
                 const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(pg.w) + static_cast<std::size_t>(cx);
+                if (pg.begin[c] == pg.begin[c + 1] || outside(cx, cy)) continue;
                 markAll(pg.points.data() + pg.begin[c], pg.points.data() + pg.begin[c + 1]);
               }
           }
