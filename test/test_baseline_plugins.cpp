@@ -291,6 +291,45 @@ TEST(SpanningTreeUtility, SkippingPointsOutsideTheFrustumChangesNothing) {
   EXPECT_GT(linked, 200);  // the scene links hallucinated nodes to keyframes: the check has teeth
 }
 
+TEST(SpanningTreeUtility, PointsSpanningAHugeExtentAreStillAllVisited) {
+  // two points 3.4e308 m apart (their extent overflows: no grid, every point is visited) next
+  // to a cluster in front of the robot: culled and full visits agree, and the cluster links the
+  // new node
+  GraphScene s;
+  s.graph = PoseGraphView{};
+  for (int k = 0; k < 2; ++k) {
+    PoseGraphView::Node n;
+    n.id = k;
+    n.pose(2, 3) = 0.3;
+    s.graph.nodes.push_back(n);
+  }
+  PoseGraphView::Edge e;
+  e.from = 0;
+  e.to = 1;
+  e.information = Eigen::Matrix<double, 6, 6>::Identity() * 50.0;
+  s.graph.edges.push_back(e);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> near(-0.5, 0.5), h(0.0, 0.6);
+  for (int i = 0; i < 200; ++i) {
+    PoseGraphView::MapPoint p;
+    p.position = i == 0 ? Eigen::Vector3d(-1.7e308, 0, 0.3) : i == 1 ? Eigen::Vector3d(1.7e308, 1.7e308, 0.3)
+                        : Eigen::Vector3d(2.0 + near(rng), near(rng), h(rng));
+    p.observed_by = {i % 2};
+    s.graph.points.push_back(p);
+  }
+  s.map = GridMap(100, 100, 0.1, {-5, -5, 0});
+  s.ctx.robots[0].pose_graph = &s.graph;
+  s.ctx.robots[0].local_map = &s.map;
+  auto u = makePlugin<SpanningTreeUtility>("acslam::UtilityFunction", "acslam::SpanningTreeUtility",
+                                           {{"min_covisible", int64_t{1}}});
+  GoalCandidate g = candidate(1.0, 0.0, 0.0);
+  g.path = {{0, 0, 0}, {1.0, 0, 0}};
+  const auto culled = u->hallucinate(s.ctx, g, true), full = u->hallucinate(s.ctx, g, false);
+  ASSERT_EQ(culled.edges.size(), full.edges.size());
+  for (std::size_t i = 0; i < full.edges.size(); ++i) EXPECT_EQ(culled.edges[i].weight, full.edges[i].weight) << i;
+  EXPECT_GE(full.covisibility_edges, 1);
+}
+
 // --- DCM ----------------------------------------------------------------------------------------
 
 TEST(DcmUtility, CostOfDistanceGoalProximityAndGain) {

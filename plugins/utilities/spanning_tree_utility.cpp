@@ -123,7 +123,9 @@ void SpanningTreeUtility::buildGrid(const std::vector<Eigen::Vector3d>& points, 
     }
   out.mark.assign((points.size() + 63) / 64, 0);
   std::vector<uint32_t> cell_of(points.size(), std::numeric_limits<uint32_t>::max());
-  if (x1 >= x0) {
+  // (an extent beyond 1e9 m, or one that overflows, gets no grid: every point is then visited)
+  const bool gridded = x1 >= x0 && x1 - x0 <= 1e9 && y1 - y0 <= 1e9;
+  if (gridded) {
     out.x0 = x0;
     out.y0 = y0;
     out.cell = kCellSize;
@@ -136,7 +138,7 @@ void SpanningTreeUtility::buildGrid(const std::vector<Eigen::Vector3d>& points, 
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d& q = points[i];
-    if (!(std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()))) {
+    if (!gridded || !(std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()))) {
       out.unbounded.push_back(static_cast<uint32_t>(i));
       continue;
     }
