@@ -96,11 +96,14 @@ GridMap mergeGrids(const std::vector<GridInFrame>& grids, double resolution, int
           if (x_begin >= x_end) continue;
           const int8_t* src = &md[static_cast<std::size_t>(cv) * static_cast<std::size_t>(mw) + static_cast<std::size_t>(cu0 + x_begin)];
           // The rule below as a maximum: the output holds only -1 < 0 < 100 (unknown, free,
-          // occupied), the order of precedence, so the loop has no branches and vectorises.
+          // occupied), the order of precedence. classify() is written out on int8_t (a
+          // threshold above 127 occupies nothing) so that the loop has no branches and
+          // vectorises; calling classify() here does not.
+          const bool can_occupy = occupied_from <= 127;
           const int8_t occ = static_cast<int8_t>(std::clamp(occupied_from, -128, 127));
           for (int x = x_begin; x < x_end; ++x, ++src) {
             const int8_t v = *src;
-            const int8_t k = v < 0 ? GridMap::kUnknown : v >= occ && occupied_from <= 127 ? GridMap::kOccupied : GridMap::kFree;
+            const int8_t k = v < 0 ? GridMap::kUnknown : can_occupy && v >= occ ? GridMap::kOccupied : GridMap::kFree;
             row[x] = std::max(row[x], k);
           }
           continue;
