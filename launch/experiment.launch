@@ -31,6 +31,8 @@
     <param name="viz_rate" value="$(arg viz_rate)"/>
     <param name="linger" value="$(arg linger)"/>
     <param name="hold_s" value="$(eval 3.0 if arg('record') else 0.0)"/>  <!-- let rosbag find every latched topic -->
+    <param name="wait_for_recorder_s" value="$(eval 20.0 if arg('record') else 0.0)"/>  <!-- start when rosbag has /clock and /tf -->
+    <param if="$(arg record)" name="bag" value="$(arg bag)"/>  <!-- its folder is created before rosbag opens it -->
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find acslam)/config/acslam.rviz"/>

@@ -101,7 +101,7 @@ TEST(ExperimentBag, RecordsEveryTopicClosesTheBagAndChangesNoResult) {
   }
 
   double last_clock = 0;
-  std::size_t map_cells = 0;
+  std::size_t map_cells = 0, tf_messages = 0;
   std::set<std::string> static_frames, tf_frames;
   for (const rosbag::MessageInstance& m : view) {
     if (auto c = m.instantiate<rosgraph_msgs::Clock>()) last_clock = std::max(last_clock, c->clock.toSec());
@@ -110,10 +110,15 @@ TEST(ExperimentBag, RecordsEveryTopicClosesTheBagAndChangesNoResult) {
         EXPECT_EQ(g->header.frame_id, "map");
         map_cells = std::max<std::size_t>(map_cells, g->data.size());
       }
-    if (auto t = m.instantiate<tf2_msgs::TFMessage>())
+    if (auto t = m.instantiate<tf2_msgs::TFMessage>()) {
+      if (m.getTopic() == "/tf") ++tf_messages;
       for (const auto& tf : t->transforms)
         (m.getTopic() == "/tf_static" ? static_frames : tf_frames).insert(tf.header.frame_id + ">" + tf.child_frame_id);
+    }
   }
+  // the run starts once rosbag has /tf (~wait_for_recorder_s): every update of the 10 s run at
+  // 1 Hz is in the bag, not only those after the recorder happened to subscribe
+  EXPECT_EQ(tf_messages, 10u);
   EXPECT_NEAR(last_clock, 10.0, 1e-6);
   EXPECT_GT(map_cells, 0u);
   for (const char* a : {"robot_0", "robot_1", "uav_0"}) {

@@ -7,7 +7,9 @@
 // than real time; ROS time is not used (stamps are the simulated time). At the end it publishes
 // ~summary (std_msgs/String, latched): the summary.json text, or {"error": "..."} on failure.
 // Exit code 0 on success, 2 for bad input, 1 otherwise; roslaunch ends with it
-// (required="true"). With ~linger it keeps running after the end until shut down, so that a
+// (required="true"). With ~wait_for_recorder_s > 0 (the launch file's record:=true) and
+// ~visualize, the folder of ~bag is created and the run starts once /clock and /tf have a subscriber (at most that many seconds of
+// wall time, then a warning), so that rosbag records them from the start. With ~linger it keeps running after the end until shut down, so that a
 // rostest can read ~summary and the latched topics.
 #include <iomanip>
 #include <iostream>
@@ -19,6 +21,7 @@
 #include <ros/ros.h>
 
 #include "acslam/errors.h"
+#include "acslam/fs_utils.h"
 #include "acslam/report.h"
 #include "acslam/ros/experiment_launcher.h"
 #include "acslam/ros/experiment_visualizer.h"
@@ -72,9 +75,26 @@ int run(ros::NodeHandle& pnh, ros::Publisher& summary) {
   double viz_rate = 1.0;
   pnh.param("viz_rate", viz_rate, 1.0);
   if (!(viz_rate > 0)) return fail("viz_rate", "'" + std::to_string(viz_rate) + "' must be > 0 (Hz of simulated time)");
+  double wait_s = 0.0;
+  pnh.param("wait_for_recorder_s", wait_s, 0.0);
+  if (!(wait_s >= 0)) return fail("wait_for_recorder_s", "'" + std::to_string(wait_s) + "' must be >= 0 (s of wall time)");
   std::unique_ptr<acslam::ExperimentVisualizer> viz;
   if (visualize) {
     viz = std::make_unique<acslam::ExperimentVisualizer>(pnh, viz_rate);
+    // rosbag record opens its bag as soon as it has a valid time: the bag's folder (usually ~out,
+    // which the run creates only when it starts) must exist before that
+    std::string bag;
+    pnh.param<std::string>("bag", bag, "");
+    if (wait_s > 0 && bag.find('/') != std::string::npos) {
+      try {
+        acslam::makeDirectories(bag.substr(0, bag.rfind('/')), "~bag");
+      } catch (const std::exception& e) {
+        return fail("bag", e.what());
+      }
+    }
+    if (wait_s > 0 && !viz->waitForSubscribers(wait_s))
+      std::cerr << "experiment: warning: /clock and /tf have no subscriber after " << wait_s
+                << " s (~wait_for_recorder_s); a bag may miss the start of the run" << std::endl;
     rq.on_cycle = [v = viz.get()](double t, const acslam::Executor& e,
                                   const std::vector<acslam::experiment::AgentSlamView>& s) { v->onCycle(t, e, s); };
   }

@@ -5,6 +5,7 @@
 #include <geometry_msgs/PoseArray.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <rosgraph_msgs/Clock.h>
+#include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "acslam/errors.h"
@@ -52,6 +53,7 @@ ExperimentVisualizer::ExperimentVisualizer(ros::NodeHandle& pnh, double rate) : 
   period_ = 1.0 / rate;
   ros::NodeHandle nh;
   clock_ = nh.advertise<rosgraph_msgs::Clock>("/clock", kQueue);
+  tf_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
   merged_ = pnh_.advertise<nav_msgs::OccupancyGrid>("merged_map", kQueue, true);
   ground_ = pnh_.advertise<nav_msgs::OccupancyGrid>("ground_map", kQueue, true);
   iou_ = pnh_.advertise<nav_msgs::OccupancyGrid>("iou_map", kQueue, true);
@@ -59,6 +61,21 @@ ExperimentVisualizer::ExperimentVisualizer(ros::NodeHandle& pnh, double rate) : 
   goals_ = pnh_.advertise<geometry_msgs::PoseArray>("goals", kQueue, true);
   graph_ = pnh_.advertise<visualization_msgs::MarkerArray>("pose_graph", kQueue, true);
   robots_ = pnh_.advertise<visualization_msgs::MarkerArray>("robots", kQueue, true);
+}
+
+bool ExperimentVisualizer::waitForSubscribers(double timeout_s) const {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  // A node with /use_sim_time (rosbag record) waits for a valid time before it subscribes to
+  // anything else: give it one, 1 ns of simulated time (time 0 is "no time" for ROS), before the
+  // run's first /clock at viz_rate.
+  rosgraph_msgs::Clock start;
+  start.clock = ros::Time(0, 1);
+  while (clock_.getNumSubscribers() == 0 || tf_.getNumSubscribers() == 0) {
+    if (!ros::ok() || std::chrono::steady_clock::now() >= until) return false;
+    if (clock_.getNumSubscribers() > 0) clock_.publish(start);
+    ros::WallDuration(0.02).sleep();
+  }
+  return true;
 }
 
 void ExperimentVisualizer::start(const Executor& e, const std::vector<experiment::AgentSlamView>& slam) {
@@ -161,7 +178,9 @@ void ExperimentVisualizer::publish(double t, const Executor& e, const std::vecto
   // rviz rejects list markers without points: delete the (ns, id) instead
   for (auto& m : graph.markers)
     if (isList(m) && m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
-  tf_.sendTransform(tfs);
+  tf2_msgs::TFMessage tf_msg;
+  tf_msg.transforms = std::move(tfs);
+  tf_.publish(tf_msg);
   if (!e.teamMap().empty()) merged_.publish(toOccupancyGrid(e.teamMap(), "map", stamp));
   if (!e.groundMap().empty()) ground_.publish(toOccupancyGrid(e.groundMap(), "map", stamp));
   if (!e.iou().map.empty()) iou_.publish(toOccupancyGrid(e.iou().map, "map", stamp));

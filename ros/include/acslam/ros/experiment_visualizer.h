@@ -22,7 +22,6 @@
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <tf2_ros/static_transform_broadcaster.h>
-#include <tf2_ros/transform_broadcaster.h>
 
 #include "acslam/experiment/runner.h"
 
@@ -39,6 +38,13 @@ class ExperimentVisualizer {
   long updates() const { return updates_; }           // publications so far
   double wallSeconds() const { return wall_s_; }      // spent in onCycle
   double period() const { return period_; }           // s of simulated time between updates
+
+  // Waits (wall time, at most timeout_s) until /clock and /tf each have a subscriber: a recorder
+  // started next to the node (rosbag record --regex polls the master) must be connected before a
+  // short run publishes its few unlatched messages. Meanwhile it publishes /clock at 1 ns, the
+  // valid time such a node (with /use_sim_time) waits for before it subscribes. True when both
+  // have a subscriber.
+  bool waitForSubscribers(double timeout_s) const;
 
  private:
   struct Agent {
@@ -57,7 +63,7 @@ class ExperimentVisualizer {
   long updates_ = 0;
   double wall_s_ = 0.0;
   ros::Publisher clock_, merged_, ground_, iou_, frontiers_, goals_, graph_, robots_;
-  tf2_ros::TransformBroadcaster tf_;
+  ros::Publisher tf_;  // /tf (tf2_msgs/TFMessage), what tf2_ros::TransformBroadcaster publishes, with a subscriber count
   tf2_ros::StaticTransformBroadcaster static_tf_;
   std::vector<Agent> agents_;
 };
