@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "acslam/experiment/runner.h"
 #include "fuzz_targets.h"
 #include "test_helpers.h"
 
@@ -127,6 +128,46 @@ TEST(FuzzTargets, NonScalarKeysAreNamedErrors) {
             "s.yaml: line 2: executor: key '{a: 1}' is not a name");
   EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("text"), "s.yaml"); }),
             "s.yaml: line 1: the file must be a mapping of sections, got 'text'");
+}
+
+// The SLAM knobs of a preset's experiment: section reach the SLAM of every agent, and a bad
+// value names the file, line, key and value.
+TEST(ExperimentSettings, SlamKnobsReachEveryAgentsSlam) {
+  const acslam::experiment::Settings s = acslam::experiment::parseSettings(
+      YAML::Load("experiment:\n  orb_features: 250\n  orb_levels: 3\n  orb_fast_threshold: 20\n"
+                 "  keyframe_rotation_deg: 25\n  map_rebuild_interval: 240\n"),
+      "m.yaml");
+  for (const auto type : {acslam::sim::AgentType::Ground, acslam::sim::AgentType::Uav}) {
+    acslam::sim::RobotSpec r;
+    r.type = type;
+    r.altitude = 5.0;
+    const acslam::AgentSlamParams p = acslam::experiment::slamParams(r, s, {});
+    EXPECT_EQ(p.orb.features, 250);
+    EXPECT_EQ(p.orb.levels, 3);
+    EXPECT_EQ(p.orb.fast_threshold, 20);
+    EXPECT_EQ(p.tracker.kf_rotation_deg, 25.0);
+    EXPECT_EQ(p.rebuild_min_interval, 240.0);
+  }
+  // the defaults are the SLAM's own
+  const acslam::experiment::Settings d = acslam::experiment::parseSettings(YAML::Load("experiment: {}"), "m.yaml");
+  acslam::sim::RobotSpec r;
+  const acslam::AgentSlamParams p = acslam::experiment::slamParams(r, d, {});
+  EXPECT_EQ(p.orb.levels, acslam::OrbParams().levels);
+  EXPECT_EQ(p.orb.fast_threshold, acslam::OrbParams().fast_threshold);
+  EXPECT_EQ(p.tracker.kf_rotation_deg, acslam::TrackerParams().kf_rotation_deg);
+  EXPECT_EQ(p.rebuild_min_interval, acslam::AgentSlamParams().rebuild_min_interval);
+
+  auto error = [](const std::string& yaml) {
+    return errorOf([&] { acslam::experiment::parseSettings(YAML::Load(yaml), "m.yaml"); });
+  };
+  EXPECT_EQ(error("experiment:\n  orb_levels: 0\n"),
+            "m.yaml: line 2: experiment.orb_levels = '0': out of range [1, 8] (an integer)");
+  EXPECT_EQ(error("experiment:\n  orb_fast_threshold: 12.5\n"),
+            "m.yaml: line 2: experiment.orb_fast_threshold = '12.5': out of range [1, 100] (an integer)");
+  EXPECT_EQ(error("experiment:\n  keyframe_rotation_deg: 0.5\n"),
+            "m.yaml: line 2: experiment.keyframe_rotation_deg = '0.5': out of range [1, 90]");
+  EXPECT_EQ(error("experiment:\n  map_rebuild_interval: -1\n"),
+            "m.yaml: line 2: experiment.map_rebuild_interval = '-1': out of range [0, 1e+06]");
 }
 
 }  // namespace

@@ -202,6 +202,10 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const si
   p.odometry.per_m = odometry.per_m;
   p.odometry.per_rad = odometry.per_rad;
   p.orb.features = st.orb_features;
+  p.orb.levels = st.orb_levels;
+  p.orb.fast_threshold = st.orb_fast_threshold;
+  p.rebuild_min_interval = st.map_rebuild_interval;
+  p.tracker.kf_rotation_deg = st.keyframe_rotation_deg;
   p.tracker.odom_fusion = st.odom_fusion;
   p.tracker.reanchor_after_frames = static_cast<int>(std::lround(5.0 * st.slam_rate));  // 5 s of LOST
   if (r.type == AgentType::Uav) {

@@ -102,17 +102,23 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"goal_tolerance", {&f.goal_tolerance, 0.01, 10, false}},
                {"stop_distance", {&f.stop_distance, 0, 5, false}},
                {"slow_distance", {&f.slow_distance, 0, 10, false}}});
-  double features = s.orb_features;
+  double features = s.orb_features, levels = s.orb_levels, fast = s.orb_fast_threshold;
   readSection(root, file, "experiment",
               {{"control_rate", {&s.control_rate, 1, 100, false}},
                {"slam_rate", {&s.slam_rate, 0.5, 10, false}},
                {"orb_features", {&features, 50, 5000, true}},
+               {"orb_levels", {&levels, 1, 8, true}},
+               {"orb_fast_threshold", {&fast, 1, 100, true}},
+               {"keyframe_rotation_deg", {&s.keyframe_rotation_deg, 1, 90, false}},
+               {"map_rebuild_interval", {&s.map_rebuild_interval, 0, 1e6, false}},
                {"odom_fusion", {nullptr, 0, 0, false, &s.odom_fusion}},
                {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
                {"uav_speed", {&s.uav_speed, 0.05, 10, false}},
                {"uav_offline", {nullptr, 0, 0, false, &s.uav_offline}},
                {"sample_period", {&s.sample_period, 0.1, 3600, false}}});
   s.orb_features = static_cast<int>(features);
+  s.orb_levels = static_cast<int>(levels);
+  s.orb_fast_threshold = static_cast<int>(fast);
   if (f.slow_distance < f.stop_distance)
     throw ConfigError(file, "executor.slow_distance must be >= executor.stop_distance");
   return s;

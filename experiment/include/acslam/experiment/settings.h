@@ -18,6 +18,10 @@ struct Settings {
   double control_rate = 20.0;      // Hz of the path follower
   double slam_rate = 5.0;          // Hz of SLAM on the 10 Hz camera
   int orb_features = 300;
+  int orb_levels = 4;              // pyramid levels of ORB (OrbParams::levels)
+  int orb_fast_threshold = 12;     // FAST threshold of ORB (OrbParams::fast_threshold)
+  double keyframe_rotation_deg = 15.0;  // rotation from the reference keyframe that makes a keyframe (TrackerParams::kf_rotation_deg)
+  double map_rebuild_interval = 120.0;  // s between map rebuilds after loop closures (AgentSlamParams::rebuild_min_interval)
   bool odom_fusion = true;         // the tracker fuses each frame with the odometry (TrackerParams)
   double lawnmower_spacing = 2.0;  // m between the UAV's lines
   double uav_speed = 1.0;          // m/s
