@@ -32,6 +32,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -162,6 +163,24 @@ def start(run, exe):
     proc = subprocess.Popen(run.command(exe, tmp), stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                             start_new_session=True, preexec_fn=die_with_parent)  # Ctrl-C reaches the campaign only
     return Started(run, proc, tmp, log, time.time())
+
+
+def machine_probe(exe, duration):
+    """Wall seconds of a fixed reference run (house, ours, seed 1, `duration` s of sim time), alone:
+    its work is the same every time, so its wall time measures the machine's speed of the moment."""
+    world = resolve("world", "house")[1]
+    tmp = tempfile.mkdtemp(prefix="acslam_probe.")
+    try:
+        t0 = time.time()
+        r = subprocess.run([exe, "--world", world, "--method", "ours", "--seed", "1", "--duration", repr(duration),
+                            "--out", os.path.join(tmp, "run")], capture_output=True, text=True)
+        wall = time.time() - t0
+        if r.returncode != 0:
+            raise InputError("the machine probe (%s, --probe-duration %g) failed with exit code %d: %s"
+                             % (exe, duration, r.returncode, (r.stderr or r.stdout).strip().splitlines()[-1:]))
+        return round(wall, 2)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def last_error(log_path):
@@ -327,6 +346,8 @@ def cmd_run(args):
     worlds, runs, out = build_runs(args)
     if args.jobs < 1:
         raise InputError("-j %d must be >= 1" % args.jobs)
+    if not args.probe_duration >= 0:
+        raise InputError("--probe-duration %g must be >= 0 (s of sim time; 0 = no probe)" % args.probe_duration)
     if args.slurm:
         os.makedirs(out, exist_ok=True)
         write_slurm(os.path.abspath(args.slurm), runs, out, args)
@@ -346,6 +367,11 @@ def cmd_run(args):
     write_manifest(out, args, runs)
     if not args.no_oracle:
         oracle_for_worlds(worlds, out)
+    probe = []
+    if args.probe_duration > 0:
+        probe.append(machine_probe(exe, args.probe_duration))
+        print("campaign: machine probe before (house, ours, seed 1, %g s alone): %.2f s wall" % (args.probe_duration, probe[0]),
+              file=sys.stderr)
     progress = Progress(len(runs), len(runs) - len(todo), args.jobs)
     print("campaign: %d runs (%d worlds x %d methods x %d seeds, %g s each), %d finished already, %d to run, -j %d, into %s"
           % (len(runs), len(worlds), len({r.method for r in runs}), len({r.seed for r in runs}), args.duration,
@@ -411,9 +437,15 @@ def cmd_run(args):
           % (ok, len(runs), len(failures), fmt_time(wall), out), file=sys.stderr)
     for r, err in failures:
         print("  failed: %s: %s" % (r.name, err), file=sys.stderr)
+    if args.probe_duration > 0:
+        probe.append(machine_probe(exe, args.probe_duration))
+        print("campaign: machine probe after: %.2f s wall (before: %.2f s)" % (probe[1], probe[0]), file=sys.stderr)
     if args.bench:
-        print("BENCH " + json.dumps({"wall_s": round(wall, 1), "runs": len(todo), "failed": len(failures),
-                                     "sim_hours": round(len(todo) * args.duration / 3600.0, 3), "jobs": args.jobs}))
+        bench = {"wall_s": round(wall, 1), "runs": len(todo), "failed": len(failures),
+                 "sim_hours": round(len(todo) * args.duration / 3600.0, 3), "jobs": args.jobs}
+        if probe:
+            bench["probe_s"] = probe
+        print("BENCH " + json.dumps(bench))
     return 1 if failures else 0
 
 
@@ -449,6 +481,9 @@ def main(argv):
     r.add_argument("--slurm", help="write a Slurm job-array script to this file instead of running")
     r.add_argument("--no-oracle", action="store_true", help="skip the oracle bound of each world")
     r.add_argument("--bench", action="store_true", help="end with BENCH {json}: wall_s, runs (run by this call), failed, sim_hours")
+    r.add_argument("--probe-duration", type=float, default=0.0,
+                   help="before the first run and after the last, time a fixed reference run (house, ours, seed 1, "
+                        "this many s of sim time) alone; BENCH gets probe_s [before, after] (default 0: no probe)")
     o = sub.add_parser("one", help="a single run (used by the Slurm array tasks)")
     o.add_argument("--world", required=True)
     o.add_argument("--method", required=True)

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include "test_helpers.h"
@@ -102,7 +103,8 @@ TEST(Campaign, FailingRunIsRecordedAndOthersFinish) {
       {"--worlds two_rooms --methods nosuch", "unknown method 'nosuch'"},
       {"--worlds two_rooms --methods ours --seeds 0", "--seeds 0"},
       {"--worlds two_rooms --methods ours --duration -5", "--duration -5"},
-      {"--worlds two_rooms --methods ours -j 0", "-j 0"}};
+      {"--worlds two_rooms --methods ours -j 0", "-j 0"},
+      {"--worlds two_rooms --methods ours --probe-duration -1", "--probe-duration -1"}};
   for (const auto& [a, needle] : cases) {
     r = runCommand(campaign() + " run " + a + " --out " + dir + "/c2");
     EXPECT_EQ(r.exit_code, 2) << a << "\n" << r.out;
@@ -110,6 +112,29 @@ TEST(Campaign, FailingRunIsRecordedAndOthersFinish) {
   }
   r = runCommand("/usr/bin/python3 " + sourceDir() + "/scripts/report.py " + dir + "/empty_nothing");
   EXPECT_EQ(r.exit_code, 2) << r.out;
+}
+
+// --probe-duration: a fixed reference run timed alone before the first run and after the last,
+// so that campaigns on a machine whose speed drifts can be compared; BENCH carries both.
+TEST(Campaign, MachineProbeTimesAReferenceRunBeforeAndAfter) {
+  const std::string dir = makeTempDir();
+  auto r = runCommand(campaign() + " run --worlds two_rooms --methods dcm --seeds 1 --duration 5 --no-oracle --bench "
+                      "--probe-duration 5 --out " + dir + "/c");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "machine probe before (house, ours, seed 1, 5 s alone)")) << r.out;
+  EXPECT_TRUE(has(r.out, "machine probe after")) << r.out;
+  const std::size_t at = r.out.find("BENCH ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string bench = r.out.substr(at);
+  const std::size_t p = bench.find("\"probe_s\": [");
+  ASSERT_NE(p, std::string::npos) << bench;
+  double before = 0, after = 0;
+  ASSERT_EQ(std::sscanf(bench.c_str() + p, "\"probe_s\": [%lf, %lf]", &before, &after), 2) << bench;
+  EXPECT_GT(before, 0.0);
+  EXPECT_GT(after, 0.0);
+  EXPECT_TRUE(fileExists(dir + "/c/two_rooms/dcm/seed_1/summary.json"));
+  // the probe leaves nothing behind in the campaign folder
+  EXPECT_FALSE(isDir(dir + "/c/house"));
 }
 
 TEST(Campaign, SlurmScriptRunsOneTaskLocally) {
