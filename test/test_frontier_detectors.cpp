@@ -6,6 +6,8 @@
 #include <random>
 #include <set>
 
+#include <opencv2/imgproc.hpp>
+
 #include "acslam/errors.h"
 #include "acslam/frontier_utils.h"
 #include "acslam/map_io.h"
@@ -102,6 +104,49 @@ TEST(OpenCv, DoorOfARoomIsOneFrontier) {
   EXPECT_EQ(fs[0].size, 4);
   EXPECT_NEAR(fs[0].point.x, 1.95, 1e-9);
   expectAllCellsAreFrontierCells(m, fs);
+}
+
+// The min_radius test decides from the bounding box where it can: the same answer as
+// cv::minEnclosingCircle on random point sets and contour-like walks of every size around the
+// threshold, including circles of radius exactly r_min (two points 2 r_min apart).
+TEST(OpenCv, EnclosingRadiusShortcutAgreesWithMinEnclosingCircle) {
+  std::mt19937 rng(7);
+  int decided_by_box = 0, total = 0;
+  for (double r_min : {2.0, 5.0, 7.5}) {
+    for (int trial = 0; trial < 3000; ++trial) {
+      std::vector<cv::Point> pts;
+      const int span = 1 + static_cast<int>(rng() % 24);
+      const int n = 1 + static_cast<int>(rng() % 60);
+      if (trial % 2 == 0) {
+        for (int i = 0; i < n; ++i) pts.emplace_back(static_cast<int>(rng() % span), static_cast<int>(rng() % span));
+      } else {  // a walk of neighbouring cells, as contours are
+        cv::Point p(0, 0);
+        for (int i = 0; i < 4 * n; ++i) {
+          p.x += static_cast<int>(rng() % 3) - 1;
+          p.y += static_cast<int>(rng() % 3) - 1;
+          pts.push_back(p);
+        }
+      }
+      cv::Point2f c;
+      float r = 0;
+      cv::minEnclosingCircle(pts, c, r);
+      const cv::Rect box = cv::boundingRect(pts);
+      const double wx = box.width - 1, wy = box.height - 1;
+      decided_by_box += 0.5 * std::max(wx, wy) > r_min + 0.05 || 0.5 * std::hypot(wx, wy) < r_min - 0.05;
+      ++total;
+      ASSERT_EQ(OpenCvFrontierDetector::enclosingRadiusAbove(pts, r_min), r > r_min)
+          << "r_min " << r_min << " trial " << trial << " r " << r << " box " << box;
+    }
+    const int d = static_cast<int>(2 * r_min);
+    EXPECT_EQ(OpenCvFrontierDetector::enclosingRadiusAbove({{0, 0}, {d, 0}}, r_min), [&] {
+      cv::Point2f c;
+      float r = 0;
+      cv::minEnclosingCircle(std::vector<cv::Point>{{0, 0}, {d, 0}}, c, r);
+      return r > r_min;
+    }()) << r_min;
+  }
+  // most sets are decided without computing the circle
+  EXPECT_GT(decided_by_box, total / 2);
 }
 
 TEST(BothDetectors, OpenHalfPlaneAndTwoSeparateFrontiers) {

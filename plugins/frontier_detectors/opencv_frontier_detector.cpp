@@ -1,5 +1,8 @@
 #include "acslam/plugins/opencv_frontier_detector.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <opencv2/imgproc.hpp>
 
 #include "acslam/errors.h"
@@ -55,6 +58,25 @@ std::size_t OpenCvFrontierDetector::runs() const {
   return runs_;
 }
 
+// Whether the minimum enclosing circle of `pts` has a radius above r_min, as
+// cv::minEnclosingCircle says. Its radius r lies between half the bounding box's longer side
+// and half its diagonal: when both bounds fall on one side of r_min by more than kMargin cells
+// (far beyond OpenCV's float rounding and its 1e-4 slack), that side is the answer, and the
+// circle is only computed in between. minEnclosingCircle is exact but quadratic on long
+// contours; it was 3 % of a MEXP run.
+bool OpenCvFrontierDetector::enclosingRadiusAbove(const std::vector<cv::Point>& pts, double r_min) {
+  constexpr double kMargin = 0.05;
+  if (pts.empty()) return 0.0 > r_min;
+  const cv::Rect box = cv::boundingRect(pts);
+  const double wx = box.width - 1, wy = box.height - 1;  // extents between the extreme points
+  if (0.5 * std::max(wx, wy) > r_min + kMargin) return true;
+  if (0.5 * std::sqrt(wx * wx + wy * wy) < r_min - kMargin) return false;
+  cv::Point2f c;
+  float r = 0;
+  cv::minEnclosingCircle(pts, c, r);
+  return r > r_min;
+}
+
 Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const {
   const int w = map.width(), h = map.height();
   if (w < 3 || h < 3) return {};
@@ -107,12 +129,7 @@ Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const {
   Frontiers out;
   for (std::size_t i = 0; i < groups.size(); ++i) {
     if (groups[i].empty()) continue;
-    if (min_radius_ > 0) {
-      cv::Point2f c;
-      float r = 0;
-      cv::minEnclosingCircle(contours[i], c, r);
-      if (r <= min_radius_) continue;
-    }
+    if (min_radius_ > 0 && !enclosingRadiusAbove(contours[i], min_radius_)) continue;
     if (split_length_ > 0) {
       const int steps = static_cast<int>(std::lround(0.5 * split_length_ / map.resolution()));
       for (auto& piece : splitFrontierCells(groups[i], steps)) out.push_back(makeFrontier(map, std::move(piece), id()));

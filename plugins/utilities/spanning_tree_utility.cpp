@@ -1,6 +1,7 @@
 #include "acslam/plugins/spanning_tree_utility.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -17,6 +18,16 @@ namespace acslam {
 namespace {
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+// The upper triangle of a symmetric 6x6 matrix, row by row: J^T J is symmetric to the bit
+// (entry (i, j) is J(0,i) J(0,j) + J(1,i) J(1,j) either way round), and so is a sum of them, so
+// 21 sums give the 36 entries that adding whole matrices would.
+using Sym6 = std::array<double, 21>;
+Matrix6d fromUpper(const Sym6& s) {
+  Matrix6d m;
+  for (int i = 0, k = 0; i < 6; ++i)
+    for (int j = i; j < 6; ++j, ++k) m(i, j) = m(j, i) = s[static_cast<std::size_t>(k)];
+  return m;
+}
 
 // The planar path densified to points every `step` metres, with the heading of each point.
 std::vector<Pose2D> resample(const Path& path, double step) {
@@ -246,7 +257,7 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
       // keyframe id -> slot of its accumulated J^T J and point count (the last keyframe is
       // remembered: consecutive points mostly share their keyframe)
       std::map<int, std::size_t> slot_of;
-      std::vector<Matrix6d> info;
+      std::vector<Sym6> info;
       std::vector<int> count;
       int last_kf = 0;
       std::size_t last_slot = std::numeric_limits<std::size_t>::max();
@@ -289,20 +300,23 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
         js.rightCols<3>() << 0.0, pc.z(), -pc.y(), -pc.z(), 0.0, pc.x(), pc.y(), -pc.x(),
             0.0;  // -[pc]x
         const Eigen::Matrix<double, 2, 6> J = -jp * js;
-        const Matrix6d jtj = J.transpose() * J;
+        Sym6 jtj;
+        for (int r = 0, k = 0; r < 6; ++r)
+          for (int c = r; c < 6; ++c, ++k) jtj[static_cast<std::size_t>(k)] = J(0, r) * J(0, c) + J(1, r) * J(1, c);
         for (std::size_t oi = prep.observer_begin[pi], oe = prep.observer_begin[pi + 1]; oi < oe; ++oi) {
           const int kf = prep.observers[oi];
           if (kf != last_kf || last_slot == std::numeric_limits<std::size_t>::max()) {
             auto it = slot_of.find(kf);
             if (it == slot_of.end()) {
               it = slot_of.emplace(kf, info.size()).first;
-              info.push_back(Matrix6d::Zero());
+              info.push_back(Sym6{});
               count.push_back(0);
             }
             last_kf = kf;
             last_slot = it->second;
           }
-          info[last_slot] += jtj;
+          Sym6& acc = info[last_slot];
+          for (std::size_t e = 0; e < acc.size(); ++e) acc[e] += jtj[e];
           ++count[last_slot];
         }
       };
@@ -374,7 +388,7 @@ SpanningTreeUtility::Hallucinated SpanningTreeUtility::hallucinateWith(const Exp
         const auto idx = index.find(kf);
         if (idx == index.end()) continue;
         const double w = std::min(1.0, static_cast<double>(c) / full_covisible_);
-        h.edges.push_back({idx->second, me, edgeInformationDopt(info[slot] * (w * scale))});
+        h.edges.push_back({idx->second, me, edgeInformationDopt(fromUpper(info[slot]) * (w * scale))});
         ++h.covisibility_edges;
       }
     }

@@ -6,6 +6,8 @@
 #include <mutex>
 #include <vector>
 
+#include <opencv2/core/types.hpp>
+
 #include "acslam/frontier_detector.h"
 #include "acslam/grid_map.h"
 
@@ -20,6 +22,9 @@ class OpenCvFrontierDetector : public FrontierDetector {
   Frontiers detectOnMap(const GridMap& map) const;
   // how many times the detection ran (calls minus reused results; for tests)
   std::size_t runs() const;
+  // cv::minEnclosingCircle(pts) has a radius > r_min (the min_radius test), decided from the
+  // bounding box where it can be and by computing the circle only where it cannot.
+  static bool enclosingRadiusAbove(const std::vector<cv::Point>& pts, double r_min);
 
  protected:
   void onInitialize() override;
