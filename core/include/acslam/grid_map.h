@@ -3,6 +3,7 @@
 // The map frame of the grid may be rotated by origin.yaw, as in map_server.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,12 +41,27 @@ class GridMap {
   std::vector<int8_t>& data() { return data_; }
 
   // World point of the centre of cell (x, y).
-  Point2D cellCenter(int x, int y) const;
+  Point2D cellCenter(int x, int y) const {
+    const double lx = (x + 0.5) * resolution_;
+    const double ly = (y + 0.5) * resolution_;
+    return {origin_.x + cos_ * lx - sin_ * ly, origin_.y + sin_ * lx + cos_ * ly};
+  }
   Point2D cellCenter(const Cell& c) const { return cellCenter(c.x, c.y); }
   // Cell containing a world point; false when the point is outside the map.
-  bool worldToCell(const Point2D& p, Cell* out) const;
-  // Cell containing a world point, not clamped (may be out of bounds).
-  Cell worldToCellUnchecked(const Point2D& p) const;
+  bool worldToCell(const Point2D& p, Cell* out) const {
+    const Cell c = worldToCellUnchecked(p);
+    if (!inBounds(c)) return false;
+    if (out) *out = c;
+    return true;
+  }
+  // Cell containing a world point, not clamped (may be out of bounds). (Inline: the laser
+  // layer, the planners' validity checks and the map measures call it per sample point.)
+  Cell worldToCellUnchecked(const Point2D& p) const {
+    const double dx = p.x - origin_.x, dy = p.y - origin_.y;
+    const double lx = cos_ * dx + sin_ * dy;
+    const double ly = -sin_ * dx + cos_ * dy;
+    return {static_cast<int>(std::floor(lx / resolution_)), static_cast<int>(std::floor(ly / resolution_))};
+  }
 
   // Counts of cells by class, using `free_below` (value < it is free) and `occupied_from`.
   std::size_t countFree(int free_below = 1) const;
