@@ -210,11 +210,12 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   long rows = 0;
   while (std::getline(tr, line)) ++rows;
   EXPECT_EQ(rows, 3 * 150);  // 5 Hz for 30 s, three agents
-  for (const char* bad : {"--odom-fusion-gate x", "--odom-fusion-gate -1", "--odom-fusion-gate"}) {
+  for (const char* bad : {"--odom-fusion-gate x", "--odom-fusion-gate -1", "--odom-fusion-gate", "--uav-inlier-threshold 0",
+                          "--uav-inlier-threshold 2", "--uav-inlier-threshold", "--uav-heading sideways"}) {
     const auto e = runCommand(sim + " bench-slam --world " + sourceDir() + "/worlds/house.yaml --duration 1 --out " + out +
                               " " + bad);
     EXPECT_EQ(e.exit_code, 2) << bad << "\n" << e.out;
-    EXPECT_TRUE(has(e.out, "--odom-fusion-gate")) << bad << "\n" << e.out;
+    EXPECT_TRUE(has(e.out, std::string(bad).substr(0, std::string(bad).find(' ')))) << bad << "\n" << e.out;
     EXPECT_EQ(lines(e.out), 1u) << bad << "\n" << e.out;
   }
 }

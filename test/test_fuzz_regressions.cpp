@@ -170,4 +170,26 @@ TEST(ExperimentSettings, SlamKnobsReachEveryAgentsSlam) {
             "m.yaml: line 2: experiment.map_rebuild_interval = '-1': out of range [0, 1e+06]");
 }
 
+// The tracker's RANSAC inlier threshold per agent type, and the UAV's heading mode.
+TEST(ExperimentSettings, InlierThresholdsReachTheirAgentsAndTheUavHeadingParses) {
+  const acslam::experiment::Settings s = acslam::experiment::parseSettings(
+      YAML::Load("experiment:\n  inlier_threshold: 0.06\n  uav_inlier_threshold: 0.08\n  uav_hold_heading: true\n"), "m.yaml");
+  EXPECT_TRUE(s.uav_hold_heading);
+  acslam::sim::RobotSpec g, u;
+  u.type = acslam::sim::AgentType::Uav;
+  u.altitude = 5.0;
+  EXPECT_EQ(acslam::experiment::slamParams(g, s, {}).tracker.ransac.inlier_threshold, 0.06);
+  EXPECT_EQ(acslam::experiment::slamParams(u, s, {}).tracker.ransac.inlier_threshold, 0.08);
+  // the defaults are the tracker's own, and the UAV turns toward its waypoints
+  const acslam::experiment::Settings d = acslam::experiment::parseSettings(YAML::Load("experiment: {}"), "m.yaml");
+  EXPECT_FALSE(d.uav_hold_heading);
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.ransac.inlier_threshold, acslam::RansacParams().inlier_threshold);
+  EXPECT_EQ(acslam::experiment::slamParams(u, d, {}).tracker.ransac.inlier_threshold, acslam::RansacParams().inlier_threshold);
+  EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  uav_inlier_threshold: 0\n"), "m.yaml"); }),
+            "m.yaml: line 2: experiment.uav_inlier_threshold = '0': out of range [0.005, 1]");
+  EXPECT_NE(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  uav_hold_heading: sideways\n"), "m.yaml"); })
+                .find("experiment.uav_hold_heading"),
+            std::string::npos);
+}
+
 }  // namespace

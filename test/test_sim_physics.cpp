@@ -1,5 +1,6 @@
 // sim_ode physics and odometry: wall contact without tunnelling, speed limits, odometry noise
 // statistics, the UAV's waypoints and altitude, lawnmower coverage, determinism per seed.
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -128,6 +129,25 @@ TEST(Physics, UavHoldsAltitudeAndReachesWaypoints) {
   EXPECT_NEAR(sim.truth(1).x, 5.0, 0.05);
   // 2.5 m at 1 m/s
   EXPECT_NEAR(sim.time(), std::hypot(2.0, 1.5) / 1.0, 0.1);
+}
+
+// face_travel = false: the UAV flies to the waypoint sideways, its heading unchanged, in the
+// same time; by default it turns toward the direction of flight.
+TEST(Physics, UavHoldsItsHeadingWhenAskedTo) {
+  for (bool face_travel : {true, false}) {
+    const auto w = worldFrom(room("  - {name: r, pose: [1.0, 1.0, 0.0]}\n  - {name: uav_0, type: uav, pose: [3.0, 2.5, 0.3], altitude: 4.0}\n"));
+    Simulator sim(*w);
+    sim.setWaypoint(1, 5.0, 4.0, 1.0, face_travel);
+    double max_turn = 0;
+    for (int k = 0; k < 400 && !sim.waypointReached(1); ++k) {
+      sim.step();
+      max_turn = std::max(max_turn, std::fabs(std::remainder(sim.truth(1).yaw - 0.3, 2 * M_PI)));
+    }
+    EXPECT_TRUE(sim.waypointReached(1)) << face_travel;
+    EXPECT_NEAR(sim.time(), std::hypot(2.0, 1.5) / 1.0, 0.1) << face_travel;
+    if (face_travel) EXPECT_NEAR(sim.truth(1).yaw, std::atan2(1.5, 2.0), 0.05);  // 0.64 rad: turned
+    else EXPECT_LT(max_turn, 1e-9);
+  }
 }
 
 TEST(Patterns, LawnmowerCoversTheBoundsWithTheSpacing) {

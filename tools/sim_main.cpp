@@ -263,6 +263,7 @@ struct RunOptions {
   double duration = 60;
   uint64_t seed = 1;
   double lawnmower_spacing = 2.0, uav_speed = 1.0;
+  bool uav_face_travel = true;  // --uav-heading travel (turn toward each waypoint) | hold
 };
 
 RunOptions parseRun(const std::vector<std::string>& args, bool need_out) {
@@ -279,7 +280,10 @@ RunOptions parseRun(const std::vector<std::string>& args, bool need_out) {
       if (s < 0 || s != std::floor(s)) throw UsageError("--seed '" + v + "' must be a non-negative integer");
       o.seed = static_cast<uint64_t>(s);
     } else if (a == "--spacing") o.lawnmower_spacing = toDouble(a, v);
-    else throw UsageError("unknown option '" + a + "'");
+    else if (a == "--uav-heading") {
+      if (v != "travel" && v != "hold") throw UsageError("--uav-heading '" + v + "': must be travel or hold");
+      o.uav_face_travel = v == "travel";
+    } else throw UsageError("unknown option '" + a + "'");
   }
   if (o.world.empty()) throw UsageError("--world WORLD.yaml is required");
   if (!(o.duration > 0)) throw UsageError("--duration must be > 0");
@@ -290,7 +294,7 @@ RunOptions parseRun(const std::vector<std::string>& args, bool need_out) {
 // Drives every agent: ground robots wander on their laser, UAVs fly a lawnmower pattern.
 class ScriptedDriver {
  public:
-  ScriptedDriver(acslam::sim::Simulator& sim, const RunOptions& o) : sim_(sim) {
+  ScriptedDriver(acslam::sim::Simulator& sim, const RunOptions& o) : sim_(sim), face_travel_(o.uav_face_travel) {
     for (std::size_t i = 0; i < sim.agents(); ++i) {
       wander_.emplace_back(o.seed * 7919 + i);
       if (sim.robot(i).type == AgentType::Uav)
@@ -310,7 +314,7 @@ class ScriptedDriver {
       if (sim_.robot(i).type != AgentType::Uav || pattern_[i].empty()) continue;
       if (sim_.waypointReached(i)) {
         const auto& p = pattern_[i][next_wp_[i] % pattern_[i].size()];
-        sim_.setWaypoint(i, p.x, p.y, uav_speed);
+        sim_.setWaypoint(i, p.x, p.y, uav_speed, face_travel_);
         ++next_wp_[i];
       }
     }
@@ -318,6 +322,7 @@ class ScriptedDriver {
 
  private:
   acslam::sim::Simulator& sim_;
+  bool face_travel_ = true;
   std::vector<acslam::sim::WanderController> wander_;
   std::vector<std::vector<acslam::Point2D>> pattern_;
   std::vector<std::size_t> next_wp_;
@@ -562,6 +567,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::string route_file;
   bool fusion = true;
   double gate = std::numeric_limits<double>::infinity();
+  double uav_inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
   std::vector<std::string> rest;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
@@ -573,6 +579,13 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       gate = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0' || !(gate >= 0))
         throw UsageError("--odom-fusion-gate '" + v + "': must be a number >= 0 (e.g. 22.46, chi-square 0.999 for 6 dof)");
+    } else if (args[i] == "--uav-inlier-threshold") {
+      if (i + 1 >= args.size()) throw UsageError("--uav-inlier-threshold needs a value (m)");
+      const std::string v = args[++i];
+      char* end = nullptr;
+      uav_inlier_threshold = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(uav_inlier_threshold > 0 && uav_inlier_threshold <= 1.0))
+        throw UsageError("--uav-inlier-threshold '" + v + "': must be a distance in (0, 1] m (the tracker's default is 0.04)");
     } else rest.push_back(args[i]);
   }
   RunOptions o = parseRun(rest, true);
@@ -605,6 +618,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     settings.odom_fusion = fusion;
     acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
     p.tracker.odom_fusion_gate = gate;
+    if (r.type == AgentType::Uav && uav_inlier_threshold > 0) p.tracker.ransac.inlier_threshold = uav_inlier_threshold;
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;

@@ -207,6 +207,7 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const si
   p.rebuild_min_interval = st.map_rebuild_interval;
   p.tracker.kf_rotation_deg = st.keyframe_rotation_deg;
   p.tracker.odom_fusion = st.odom_fusion;
+  p.tracker.ransac.inlier_threshold = r.type == AgentType::Uav ? st.uav_inlier_threshold : st.inlier_threshold;
   p.tracker.reanchor_after_frames = static_cast<int>(std::lround(5.0 * st.slam_rate));  // 5 s of LOST
   if (r.type == AgentType::Uav) {
     // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude
@@ -384,7 +385,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
         if (!survey.waypointReached(i)) {
           done = false;
         } else if (next_wp[i] < pattern[i].size()) {
-          survey.setWaypoint(i, pattern[i][next_wp[i]].x, pattern[i][next_wp[i]].y, st.uav_speed);
+          survey.setWaypoint(i, pattern[i][next_wp[i]].x, pattern[i][next_wp[i]].y, st.uav_speed, !st.uav_hold_heading);
           ++next_wp[i];
           done = false;
         }
@@ -448,7 +449,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     for (std::size_t i = 0; i < n; ++i)
       if (!pattern[i].empty() && simulator.waypointReached(i)) {
         const Point2D& p = pattern[i][next_wp[i] % pattern[i].size()];
-        simulator.setWaypoint(i, p.x, p.y, st.uav_speed);
+        simulator.setWaypoint(i, p.x, p.y, st.uav_speed, !st.uav_hold_heading);
         ++next_wp[i];
       }
     if (k % sample_every == 0 || k == steps) {

@@ -112,8 +112,11 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"keyframe_rotation_deg", {&s.keyframe_rotation_deg, 1, 90, false}},
                {"map_rebuild_interval", {&s.map_rebuild_interval, 0, 1e6, false}},
                {"odom_fusion", {nullptr, 0, 0, false, &s.odom_fusion}},
+               {"inlier_threshold", {&s.inlier_threshold, 0.005, 1, false}},
+               {"uav_inlier_threshold", {&s.uav_inlier_threshold, 0.005, 1, false}},
                {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
                {"uav_speed", {&s.uav_speed, 0.05, 10, false}},
+               {"uav_hold_heading", {nullptr, 0, 0, false, &s.uav_hold_heading}},
                {"uav_offline", {nullptr, 0, 0, false, &s.uav_offline}},
                {"sample_period", {&s.sample_period, 0.1, 3600, false}}});
   s.orb_features = static_cast<int>(features);

@@ -30,7 +30,7 @@ struct Physics::Agent {
   dJointID plane = nullptr;
   double cmd_v = 0, cmd_w = 0;
   double wp_x = 0, wp_y = 0, wp_speed = 0;
-  bool has_wp = false;
+  bool has_wp = false, face_travel = true;
   double altitude = 0;
   int contacts = 0;
   double v = 0, w = 0;
@@ -168,8 +168,9 @@ void Physics::setCommand(std::size_t i, double v, double w) {
   a.cmd_w = std::clamp(w, -kMaxAngularSpeed, kMaxAngularSpeed);
 }
 
-void Physics::setWaypoint(std::size_t i, double x, double y, double speed) {
+void Physics::setWaypoint(std::size_t i, double x, double y, double speed, bool face_travel) {
   Agent& a = *agents_.at(i);
+  a.face_travel = face_travel;
   a.wp_x = x;
   a.wp_y = y;
   a.wp_speed = speed;
@@ -207,7 +208,7 @@ void Physics::advance() {
           const double sp = std::min(a.wp_speed, d / dt_);
           vx = sp * dx / d;
           vy = sp * dy / d;
-          if (d > 0.05) w = std::clamp(wrap(std::atan2(dy, dx) - yaw) / dt_, -kMaxAngularSpeed, kMaxAngularSpeed);
+          if (d > 0.05 && a.face_travel) w = std::clamp(wrap(std::atan2(dy, dx) - yaw) / dt_, -kMaxAngularSpeed, kMaxAngularSpeed);
         }
       }
       dBodySetLinearVel(a.body, vx, vy, (a.altitude - p[2]) / dt_);

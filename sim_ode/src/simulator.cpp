@@ -61,9 +61,9 @@ void Simulator::setCommand(std::size_t agent, double v, double w) {
   physics_->setCommand(agent, k * v, k * w);
 }
 
-void Simulator::setWaypoint(std::size_t agent, double x, double y, double speed) {
+void Simulator::setWaypoint(std::size_t agent, double x, double y, double speed, bool face_travel) {
   if (faultActive(agent, Fault::Type::Unresponsive)) return;
-  physics_->setWaypoint(agent, x, y, speed);
+  physics_->setWaypoint(agent, x, y, speed, face_travel);
 }
 
 void Simulator::step() {

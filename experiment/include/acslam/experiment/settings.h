@@ -23,8 +23,12 @@ struct Settings {
   double keyframe_rotation_deg = 15.0;  // rotation from the reference keyframe that makes a keyframe (TrackerParams::kf_rotation_deg)
   double map_rebuild_interval = 120.0;  // s between map rebuilds after loop closures (AgentSlamParams::rebuild_min_interval)
   bool odom_fusion = true;         // the tracker fuses each frame with the odometry (TrackerParams)
+  // RANSAC inlier threshold of the tracker (RansacParams::inlier_threshold, m) for the ground
+  // robots and for the UAVs, whose points lie 2.5 - 5 m below the camera
+  double inlier_threshold = 0.04, uav_inlier_threshold = 0.04;
   double lawnmower_spacing = 2.0;  // m between the UAV's lines
   double uav_speed = 1.0;          // m/s
+  bool uav_hold_heading = false;   // the UAV flies its lawnmower sideways, keeping its heading (false: it turns toward each waypoint)
   // The paper's offline drone map: each UAV flies its lawnmower once before the ground robots
   // start (a survey, sim time outside `duration`), and its map is merged as it stands; false:
   // the UAV flies the pattern over and over while the ground robots explore.

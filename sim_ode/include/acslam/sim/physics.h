@@ -29,8 +29,9 @@ class Physics {
   std::size_t size() const { return agents_.size(); }
   // Velocity command of a ground robot (clamped to kMaxLinearSpeed / kMaxAngularSpeed).
   void setCommand(std::size_t agent, double v, double w);
-  // Target of a UAV (it flies there at `speed`, turning toward the direction of flight).
-  void setWaypoint(std::size_t agent, double x, double y, double speed);
+  // Target of a UAV: it flies there at `speed`, turning toward the direction of flight
+  // (face_travel) or keeping its heading (a multirotor flies sideways as well as forwards).
+  void setWaypoint(std::size_t agent, double x, double y, double speed, bool face_travel = true);
   bool waypointReached(std::size_t agent, double tolerance = 0.05) const;
   // Advances one fixed step.
   void advance();

@@ -57,7 +57,7 @@ class Simulator {
   // Velocity command (cmd_vel semantics) / UAV waypoint; ignored while the agent is unresponsive,
   // scaled down during wheel slip (see Fault).
   void setCommand(std::size_t agent, double v, double w);
-  void setWaypoint(std::size_t agent, double x, double y, double speed);
+  void setWaypoint(std::size_t agent, double x, double y, double speed, bool face_travel = true);
   bool waypointReached(std::size_t agent) const { return physics_->waypointReached(agent); }
 
   // Sensors are rendered only when a callback is set.
