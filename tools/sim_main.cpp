@@ -567,7 +567,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::string route_file;
   bool fusion = true;
   double gate = std::numeric_limits<double>::infinity();
-  double uav_inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
+  double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
   std::vector<std::string> rest;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
@@ -579,13 +579,15 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       gate = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0' || !(gate >= 0))
         throw UsageError("--odom-fusion-gate '" + v + "': must be a number >= 0 (e.g. 22.46, chi-square 0.999 for 6 dof)");
-    } else if (args[i] == "--uav-inlier-threshold") {
-      if (i + 1 >= args.size()) throw UsageError("--uav-inlier-threshold needs a value (m)");
+    } else if (args[i] == "--uav-inlier-threshold" || args[i] == "--inlier-threshold") {
+      const std::string name = args[i];
+      if (i + 1 >= args.size()) throw UsageError(name + " needs a value (m)");
       const std::string v = args[++i];
       char* end = nullptr;
-      uav_inlier_threshold = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(uav_inlier_threshold > 0 && uav_inlier_threshold <= 1.0))
-        throw UsageError("--uav-inlier-threshold '" + v + "': must be a distance in (0, 1] m (the tracker's default is 0.04)");
+      const double thr = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(thr > 0 && thr <= 1.0))
+        throw UsageError(name + " '" + v + "': must be a distance in (0, 1] m (the tracker's default is 0.04)");
+      (name == "--inlier-threshold" ? inlier_threshold : uav_inlier_threshold) = thr;
     } else rest.push_back(args[i]);
   }
   RunOptions o = parseRun(rest, true);
@@ -619,6 +621,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
     p.tracker.odom_fusion_gate = gate;
     if (r.type == AgentType::Uav && uav_inlier_threshold > 0) p.tracker.ransac.inlier_threshold = uav_inlier_threshold;
+    if (r.type != AgentType::Uav && inlier_threshold > 0) p.tracker.ransac.inlier_threshold = inlier_threshold;
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;
