@@ -211,7 +211,8 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   while (std::getline(tr, line)) ++rows;
   EXPECT_EQ(rows, 3 * 150);  // 5 Hz for 30 s, three agents
   for (const char* bad : {"--odom-fusion-gate x", "--odom-fusion-gate -1", "--odom-fusion-gate", "--uav-inlier-threshold 0",
-                          "--uav-inlier-threshold 2", "--uav-inlier-threshold", "--uav-heading sideways", "--inlier-threshold -0.1"}) {
+                          "--uav-inlier-threshold 2", "--uav-inlier-threshold", "--uav-heading sideways", "--inlier-threshold -0.1",
+                          "--inlier-sigma-px 0"}) {
     const auto e = runCommand(sim + " bench-slam --world " + sourceDir() + "/worlds/house.yaml --duration 1 --out " + out +
                               " " + bad);
     EXPECT_EQ(e.exit_code, 2) << bad << "\n" << e.out;

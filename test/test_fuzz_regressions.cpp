@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "acslam/experiment/runner.h"
+#include "acslam/sim/slam_adapters.h"
 #include "fuzz_targets.h"
 #include "test_helpers.h"
 
@@ -180,6 +181,14 @@ TEST(ExperimentSettings, InlierThresholdsReachTheirAgentsAndTheUavHeadingParses)
   u.altitude = 5.0;
   EXPECT_EQ(acslam::experiment::slamParams(g, s, {}).tracker.ransac.inlier_threshold, 0.06);
   EXPECT_EQ(acslam::experiment::slamParams(u, s, {}).tracker.ransac.inlier_threshold, 0.08);
+  EXPECT_EQ(acslam::experiment::slamParams(g, s, {}).tracker.ransac.depth_noise, 0.0);  // off unless asked for
+  // depth-scaled thresholds: the camera's depth noise, and 1.5 px over its focal length
+  const acslam::experiment::Settings ds =
+      acslam::experiment::parseSettings(YAML::Load("experiment:\n  inlier_sigma_px: 1.5\n"), "m.yaml");
+  g.camera.depth_noise = 0.0012;
+  const acslam::RansacParams rp = acslam::experiment::slamParams(g, ds, {}).tracker.ransac;
+  EXPECT_EQ(rp.depth_noise, 0.0012);
+  EXPECT_NEAR(rp.pixel_sigma, 1.5 / acslam::sim::pinholeCamera(g.camera).fx, 1e-15);
   // the defaults are the tracker's own, and the UAV turns toward its waypoints
   const acslam::experiment::Settings d = acslam::experiment::parseSettings(YAML::Load("experiment: {}"), "m.yaml");
   EXPECT_FALSE(d.uav_hold_heading);

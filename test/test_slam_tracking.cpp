@@ -2,6 +2,7 @@
 // pose between two rendered frames, and a tracker that turns LOST in front of a plain wall and
 // recovers. The tracker sees only images, depth and wheel odometry; the truth is for checking.
 // The ORB matchers against OpenCV's brute force and a reference guided search.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -103,6 +104,42 @@ TEST(PoseEstimation, KabschAndRansacOnAKnownTransform) {
   // too few consistent points: not ok
   std::vector<Eigen::Vector3d> few_s(src.begin() + 30, src.begin() + 40), few_d(dst.begin() + 30, dst.begin() + 40);
   EXPECT_FALSE(estimateRigidRansac(few_s, few_d).ok);
+}
+
+// Per-correspondence thresholds (the tracker's depth-scaled inliers): far pairs displaced by
+// 8 cm are outliers at the fixed 4 cm and inliers at their own 15 cm; near pairs keep 4 cm.
+TEST(PoseEstimation, PerPairThresholdsKeepNoisyFarPointsAndRejectNearOutliers) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.1, 0.0, 0.2);
+  std::vector<Eigen::Vector3d> src, dst;
+  std::vector<double> thr2;
+  for (int i = 0; i < 120; ++i) {
+    const bool far = i % 2 == 0;
+    src.emplace_back(u(rng), u(rng), far ? 5.0 : 1.5);
+    Eigen::Vector3d d = T * src.back();
+    if (far && i % 4 == 0) d += 0.08 * Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();  // far noise
+    if (!far && i % 10 == 1) d += Eigen::Vector3d(0.0, 0.0, 0.08);                              // a near outlier
+    dst.push_back(d);
+    thr2.push_back(far ? 0.15 * 0.15 : 0.04 * 0.04);
+  }
+  const RigidEstimate fixed = estimateRigidRansac(src, dst);
+  const RigidEstimate scaled = estimateRigidRansac(src, dst, RansacParams{}, thr2);
+  ASSERT_TRUE(fixed.ok);
+  ASSERT_TRUE(scaled.ok);
+  auto has = [](const RigidEstimate& e, int i) { return std::find(e.inliers.begin(), e.inliers.end(), i) != e.inliers.end(); };
+  int far_noisy_fixed = 0, far_noisy_scaled = 0, near_out_scaled = 0;
+  for (int i = 0; i < 120; ++i) {
+    if (i % 4 == 0) far_noisy_fixed += has(fixed, i), far_noisy_scaled += has(scaled, i);
+    if (i % 10 == 1) near_out_scaled += has(scaled, i);
+  }
+  EXPECT_EQ(far_noisy_scaled, 30);
+  EXPECT_LT(far_noisy_fixed, 10);
+  EXPECT_EQ(near_out_scaled, 0);
+  // a threshold list of the wrong length: no estimate
+  EXPECT_FALSE(estimateRigidRansac(src, dst, RansacParams{}, std::vector<double>(3, 1.0)).ok);
 }
 
 TEST(OrbMatching, BruteForceEqualsOpenCvKnnWithRatioTest) {

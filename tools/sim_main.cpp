@@ -568,6 +568,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   bool fusion = true;
   double gate = std::numeric_limits<double>::infinity();
   double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
+  double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
   std::vector<std::string> rest;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
@@ -579,6 +580,13 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       gate = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0' || !(gate >= 0))
         throw UsageError("--odom-fusion-gate '" + v + "': must be a number >= 0 (e.g. 22.46, chi-square 0.999 for 6 dof)");
+    } else if (args[i] == "--inlier-sigma-px") {
+      if (i + 1 >= args.size()) throw UsageError("--inlier-sigma-px needs a value (px)");
+      const std::string v = args[++i];
+      char* end = nullptr;
+      inlier_sigma_px = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(inlier_sigma_px > 0 && inlier_sigma_px <= 20))
+        throw UsageError("--inlier-sigma-px '" + v + "': must be a keypoint sigma in (0, 20] px");
     } else if (args[i] == "--uav-inlier-threshold" || args[i] == "--inlier-threshold") {
       const std::string name = args[i];
       if (i + 1 >= args.size()) throw UsageError(name + " needs a value (m)");
@@ -622,6 +630,13 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     p.tracker.odom_fusion_gate = gate;
     if (r.type == AgentType::Uav && uav_inlier_threshold > 0) p.tracker.ransac.inlier_threshold = uav_inlier_threshold;
     if (r.type != AgentType::Uav && inlier_threshold > 0) p.tracker.ransac.inlier_threshold = inlier_threshold;
+    if (inlier_sigma_px > 0) {  // the camera's own depth noise model, and the keypoints' sigma in px
+      acslam::experiment::Settings ss;
+      ss.inlier_sigma_px = inlier_sigma_px;
+      const acslam::AgentSlamParams q = acslam::experiment::slamParams(r, ss, world->spec.odometry_noise);
+      p.tracker.ransac.depth_noise = q.tracker.ransac.depth_noise;
+      p.tracker.ransac.pixel_sigma = q.tracker.ransac.pixel_sigma;
+    }
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;

@@ -208,6 +208,10 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const si
   p.tracker.kf_rotation_deg = st.keyframe_rotation_deg;
   p.tracker.odom_fusion = st.odom_fusion;
   p.tracker.ransac.inlier_threshold = r.type == AgentType::Uav ? st.uav_inlier_threshold : st.inlier_threshold;
+  if (st.inlier_sigma_px > 0) {
+    p.tracker.ransac.depth_noise = r.camera.depth_noise;
+    p.tracker.ransac.pixel_sigma = st.inlier_sigma_px / sim::pinholeCamera(r.camera).fx;
+  }
   p.tracker.reanchor_after_frames = static_cast<int>(std::lround(5.0 * st.slam_rate));  // 5 s of LOST
   if (r.type == AgentType::Uav) {
     // the SLAM frame is the UAV's start pose, at its altitude: world heights minus altitude

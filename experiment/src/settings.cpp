@@ -114,6 +114,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"odom_fusion", {nullptr, 0, 0, false, &s.odom_fusion}},
                {"inlier_threshold", {&s.inlier_threshold, 0.005, 1, false}},
                {"uav_inlier_threshold", {&s.uav_inlier_threshold, 0.005, 1, false}},
+               {"inlier_sigma_px", {&s.inlier_sigma_px, 0, 20, false}},
                {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
                {"uav_speed", {&s.uav_speed, 0.05, 10, false}},
                {"uav_hold_heading", {nullptr, 0, 0, false, &s.uav_hold_heading}},

@@ -15,21 +15,25 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return m;
 }
 
+// thr2: the squared threshold, or per_pair[i] for pair i when per_pair is given
 std::vector<int> inliersOf(const Eigen::Isometry3d& T, const std::vector<Eigen::Vector3d>& src,
-                           const std::vector<Eigen::Vector3d>& dst, double thr2) {
+                           const std::vector<Eigen::Vector3d>& dst, double thr2, const double* per_pair) {
   std::vector<int> in;
   for (std::size_t i = 0; i < src.size(); ++i)
-    if ((T * src[i] - dst[i]).squaredNorm() <= thr2) in.push_back(static_cast<int>(i));
+    if ((T * src[i] - dst[i]).squaredNorm() <= (per_pair ? per_pair[i] : thr2)) in.push_back(static_cast<int>(i));
   return in;
 }
 
 int countInliers(const Eigen::Isometry3d& T, const std::vector<Eigen::Vector3d>& src,
-                 const std::vector<Eigen::Vector3d>& dst, double thr2) {
+                 const std::vector<Eigen::Vector3d>& dst, double thr2, const double* per_pair) {
   int n = 0;
   for (std::size_t i = 0; i < src.size(); ++i)
-    if ((T * src[i] - dst[i]).squaredNorm() <= thr2) ++n;
+    if ((T * src[i] - dst[i]).squaredNorm() <= (per_pair ? per_pair[i] : thr2)) ++n;
   return n;
 }
+
+RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                     const RansacParams& p, const double* per_pair);
 
 // Kabsch over n pairs given by index (idx = nullptr: 0 .. n-1), so that RANSAC's minimal
 // samples need no copies.
@@ -67,6 +71,18 @@ bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Ve
 
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                                   const RansacParams& p) {
+  return ransac(src, dst, p, nullptr);
+}
+
+RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                                  const RansacParams& p, const std::vector<double>& thr2) {
+  if (thr2.size() != src.size()) return {};
+  return ransac(src, dst, p, thr2.data());
+}
+
+namespace {
+RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                     const RansacParams& p, const double* per_pair) {
   RigidEstimate best;
   const int n = static_cast<int>(src.size());
   if (n < 3 || static_cast<int>(dst.size()) != n) return best;
@@ -86,8 +102,8 @@ RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const
     if (!kabschOf(src, dst, sample, 3, &T)) continue;
     // the sample itself must be consistent (rigid distances); the inliers are listed only
     // for a new best
-    if (countInliers(T, src, dst, thr2) > static_cast<int>(best_in.size())) {
-      best_in = inliersOf(T, src, dst, thr2);
+    if (countInliers(T, src, dst, thr2, per_pair) > static_cast<int>(best_in.size())) {
+      best_in = inliersOf(T, src, dst, thr2, per_pair);
       best_T = T;
       const double w = static_cast<double>(best_in.size()) / n;
       const double miss = 1.0 - w * w * w;
@@ -103,7 +119,7 @@ RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const
   for (int r = 0; r < 3; ++r) {
     Eigen::Isometry3d T;
     if (!kabschOf(src, dst, best_in.data(), best_in.size(), &T)) break;
-    std::vector<int> in = inliersOf(T, src, dst, thr2);
+    std::vector<int> in = inliersOf(T, src, dst, thr2, per_pair);
     best_T = T;
     if (in.size() == best_in.size()) {
       best_in = std::move(in);
@@ -132,5 +148,6 @@ RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const
   best.information = H / sigma2;
   return best;
 }
+}  // namespace
 
 }  // namespace acslam

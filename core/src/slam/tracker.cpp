@@ -44,6 +44,18 @@ RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame
   if (matches) *matches = static_cast<int>(src.size());
   RansacParams rp = params_.ransac;
   rp.min_inliers = params_.min_inliers;
+  if (rp.depth_noise > 0.0) {
+    auto s2 = [&](double z) { return std::pow(rp.depth_noise * z * z, 2) + 2.0 * std::pow(rp.pixel_sigma * z, 2); };
+    std::vector<double> thr2;
+    thr2.reserve(src.size());
+    for (const auto& [ik, ic] : pairs) {
+      if (!k.frame.hasDepth(static_cast<std::size_t>(ik)) || !frame.hasDepth(static_cast<std::size_t>(ic))) continue;
+      const double t = std::max(rp.inlier_threshold, rp.sigma_multiple * std::sqrt(s2(frame.points[static_cast<std::size_t>(ic)].z()) +
+                                                                                    s2(k.frame.points[static_cast<std::size_t>(ik)].z())));
+      thr2.push_back(t * t);
+    }
+    return estimateRigidRansac(src, dst, rp, thr2);
+  }
   return estimateRigidRansac(src, dst, rp);
 }
 

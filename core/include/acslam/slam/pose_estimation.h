@@ -21,6 +21,12 @@ struct RansacParams {
   double inlier_threshold = 0.04;  // m, residual |T src - dst|
   int min_inliers = 15;
   uint64_t seed = 1;
+  // Depth-scaled thresholds (the tracker's; off when depth_noise = 0): a correspondence of
+  // points at depths z1 and z2 is an inlier within max(inlier_threshold, sigma_multiple *
+  // sqrt(s2(z1) + s2(z2))), s2(z) = (depth_noise z^2)^2 + 2 (pixel_sigma z)^2: the depth noise
+  // of an RGB-D camera (sigma = k z^2) and a keypoint's lateral error (pixel_sigma = its sigma in
+  // px / fx, per metre of depth).
+  double depth_noise = 0.0, pixel_sigma = 0.0, sigma_multiple = 3.0;
 };
 
 struct RigidEstimate {
@@ -37,5 +43,9 @@ struct RigidEstimate {
 
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                                   const RansacParams& params = {});
+// The same with a squared threshold per correspondence (thr2[i] for pair i; params'
+// inlier_threshold is then unused).
+RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                                  const RansacParams& params, const std::vector<double>& thr2);
 
 }  // namespace acslam

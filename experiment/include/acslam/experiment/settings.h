@@ -26,6 +26,9 @@ struct Settings {
   // RANSAC inlier threshold of the tracker (RansacParams::inlier_threshold, m) for the ground
   // robots and for the UAVs, whose points lie 2.5 - 5 m below the camera
   double inlier_threshold = 0.04, uav_inlier_threshold = 0.04;
+  // > 0: depth-scaled inlier thresholds from the camera's depth noise and a keypoint sigma of
+  // this many px (RansacParams::depth_noise, pixel_sigma); 0: the fixed thresholds above only
+  double inlier_sigma_px = 0.0;
   double lawnmower_spacing = 2.0;  // m between the UAV's lines
   double uav_speed = 1.0;          // m/s
   bool uav_hold_heading = false;   // the UAV flies its lawnmower sideways, keeping its heading (false: it turns toward each waypoint)
