@@ -570,33 +570,29 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
   double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
   std::vector<std::string> rest;
+  // the value after option args[i] as a number that passes ok(), or a usage error naming both
+  auto number = [&](std::size_t& i, const char* unit, const char* must, auto ok) {
+    const std::string name = args[i];
+    if (i + 1 >= args.size()) throw UsageError(name + " needs a value (" + unit + ")");
+    const std::string v = args[++i];
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !ok(x)) throw UsageError(name + " '" + v + "': must be " + must);
+    return x;
+  };
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
     else if (args[i] == "--no-odom-fusion") fusion = false;
-    else if (args[i] == "--odom-fusion-gate") {
-      if (i + 1 >= args.size()) throw UsageError("--odom-fusion-gate needs a value (squared Mahalanobis distance)");
-      const std::string v = args[++i];
-      char* end = nullptr;
-      gate = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(gate >= 0))
-        throw UsageError("--odom-fusion-gate '" + v + "': must be a number >= 0 (e.g. 22.46, chi-square 0.999 for 6 dof)");
-    } else if (args[i] == "--inlier-sigma-px") {
-      if (i + 1 >= args.size()) throw UsageError("--inlier-sigma-px needs a value (px)");
-      const std::string v = args[++i];
-      char* end = nullptr;
-      inlier_sigma_px = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(inlier_sigma_px > 0 && inlier_sigma_px <= 20))
-        throw UsageError("--inlier-sigma-px '" + v + "': must be a keypoint sigma in (0, 20] px");
-    } else if (args[i] == "--uav-inlier-threshold" || args[i] == "--inlier-threshold") {
-      const std::string name = args[i];
-      if (i + 1 >= args.size()) throw UsageError(name + " needs a value (m)");
-      const std::string v = args[++i];
-      char* end = nullptr;
-      const double thr = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(thr > 0 && thr <= 1.0))
-        throw UsageError(name + " '" + v + "': must be a distance in (0, 1] m (the tracker's default is 0.04)");
-      (name == "--inlier-threshold" ? inlier_threshold : uav_inlier_threshold) = thr;
-    } else rest.push_back(args[i]);
+    else if (args[i] == "--odom-fusion-gate")
+      gate = number(i, "squared Mahalanobis distance", "a number >= 0 (e.g. 22.46, chi-square 0.999 for 6 dof)",
+                    [](double x) { return x >= 0; });
+    else if (args[i] == "--inlier-sigma-px")
+      inlier_sigma_px = number(i, "px", "a keypoint sigma in (0, 20] px", [](double x) { return x > 0 && x <= 20; });
+    else if (args[i] == "--inlier-threshold")
+      inlier_threshold = number(i, "m", "a distance in (0, 1] m (the tracker's default is 0.04)", [](double x) { return x > 0 && x <= 1; });
+    else if (args[i] == "--uav-inlier-threshold")
+      uav_inlier_threshold = number(i, "m", "a distance in (0, 1] m (the tracker's default is 0.04)", [](double x) { return x > 0 && x <= 1; });
+    else rest.push_back(args[i]);
   }
   RunOptions o = parseRun(rest, true);
   acslam::makeDirectories(o.out, "--out");  // before the run: an unwritable folder fails now
@@ -626,17 +622,11 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     // the experiment's SLAM parameters (5 Hz, 300 ORB features, the UAV's band and map)
     acslam::experiment::Settings settings;
     settings.odom_fusion = fusion;
+    if (inlier_threshold > 0) settings.inlier_threshold = inlier_threshold;
+    if (uav_inlier_threshold > 0) settings.uav_inlier_threshold = uav_inlier_threshold;
+    settings.inlier_sigma_px = inlier_sigma_px;
     acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
     p.tracker.odom_fusion_gate = gate;
-    if (r.type == AgentType::Uav && uav_inlier_threshold > 0) p.tracker.ransac.inlier_threshold = uav_inlier_threshold;
-    if (r.type != AgentType::Uav && inlier_threshold > 0) p.tracker.ransac.inlier_threshold = inlier_threshold;
-    if (inlier_sigma_px > 0) {  // the camera's own depth noise model, and the keypoints' sigma in px
-      acslam::experiment::Settings ss;
-      ss.inlier_sigma_px = inlier_sigma_px;
-      const acslam::AgentSlamParams q = acslam::experiment::slamParams(r, ss, world->spec.odometry_noise);
-      p.tracker.ransac.depth_noise = q.tracker.ransac.depth_noise;
-      p.tracker.ransac.pixel_sigma = q.tracker.ransac.pixel_sigma;
-    }
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;

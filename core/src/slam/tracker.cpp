@@ -35,28 +35,26 @@ RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame
     if (static_cast<int>(pairs.size()) < 2 * params_.min_inliers) pairs.clear();
   }
   if (pairs.empty()) pairs = matchOrb(k.frame.descriptors, frame.descriptors, params_.match_ratio, params_.match_max_distance);
-  std::vector<Eigen::Vector3d> src, dst;
-  for (const auto& [ik, ic] : pairs) {
-    if (!k.frame.hasDepth(static_cast<std::size_t>(ik)) || !frame.hasDepth(static_cast<std::size_t>(ic))) continue;
-    src.push_back(frame.points[static_cast<std::size_t>(ic)]);
-    dst.push_back(k.world_T_camera * k.frame.points[static_cast<std::size_t>(ik)]);
-  }
-  if (matches) *matches = static_cast<int>(src.size());
   RansacParams rp = params_.ransac;
   rp.min_inliers = params_.min_inliers;
-  if (rp.depth_noise > 0.0) {
-    auto s2 = [&](double z) { return std::pow(rp.depth_noise * z * z, 2) + 2.0 * std::pow(rp.pixel_sigma * z, 2); };
-    std::vector<double> thr2;
-    thr2.reserve(src.size());
-    for (const auto& [ik, ic] : pairs) {
-      if (!k.frame.hasDepth(static_cast<std::size_t>(ik)) || !frame.hasDepth(static_cast<std::size_t>(ic))) continue;
-      const double t = std::max(rp.inlier_threshold, rp.sigma_multiple * std::sqrt(s2(frame.points[static_cast<std::size_t>(ic)].z()) +
-                                                                                    s2(k.frame.points[static_cast<std::size_t>(ik)].z())));
+  // depth-scaled thresholds (RansacParams::depth_noise > 0): one per pair, from both depths
+  const bool scaled = rp.depth_noise > 0.0;
+  auto s2 = [&](double z) { return std::pow(rp.depth_noise * z * z, 2) + 2.0 * std::pow(rp.pixel_sigma * z, 2); };
+  std::vector<Eigen::Vector3d> src, dst;
+  std::vector<double> thr2;
+  for (const auto& [ik, ic] : pairs) {
+    if (!k.frame.hasDepth(static_cast<std::size_t>(ik)) || !frame.hasDepth(static_cast<std::size_t>(ic))) continue;
+    const Eigen::Vector3d& pc = frame.points[static_cast<std::size_t>(ic)];
+    const Eigen::Vector3d& pk = k.frame.points[static_cast<std::size_t>(ik)];
+    src.push_back(pc);
+    dst.push_back(k.world_T_camera * pk);
+    if (scaled) {
+      const double t = std::max(rp.inlier_threshold, rp.sigma_multiple * std::sqrt(s2(pc.z()) + s2(pk.z())));
       thr2.push_back(t * t);
     }
-    return estimateRigidRansac(src, dst, rp, thr2);
   }
-  return estimateRigidRansac(src, dst, rp);
+  if (matches) *matches = static_cast<int>(src.size());
+  return scaled ? estimateRigidRansac(src, dst, rp, thr2) : estimateRigidRansac(src, dst, rp);
 }
 
 bool Tracker::plausible(const Eigen::Isometry3d& est, const Eigen::Isometry3d& predicted) const {
