@@ -16,10 +16,6 @@ namespace {
 uint64_t pack(const octomap::OcTreeKey& k) {
   return (uint64_t{1} << 63) | uint64_t{k[0]} | (uint64_t{k[1]} << 16) | (uint64_t{k[2]} << 32);
 }
-octomap::OcTreeKey unpack(uint64_t p) {
-  return octomap::OcTreeKey(static_cast<octomap::key_type>(p & 0xffff), static_cast<octomap::key_type>((p >> 16) & 0xffff),
-                            static_cast<octomap::key_type>((p >> 32) & 0xffff));
-}
 
 // Open addressing with linear probing over packed keys, at most half full. octomap's KeySet
 // (a node-based hash set) allocates per voxel, which made malloc the top of the profile. A key
@@ -133,13 +129,6 @@ bool rayKeys(const octomap::OcTree& t, const octomap::point3d& origin, const oct
   return true;
 }
 
-// A voxel of a batch: its log-odds so far, and what the tree held before the batch (NaN: no
-// node). 8 bytes: a rebuild's table holds every voxel of the map.
-struct BatchVoxel {
-  float log_odds = 0.0f;
-  float before = std::numeric_limits<float>::quiet_NaN();
-};
-
 // Spreads the 16 bits of v to every third bit.
 uint64_t spread3(uint64_t v) {
   v &= 0xffff;
@@ -185,9 +174,22 @@ void sortByMorton(std::vector<SortedVoxel>* v, std::vector<SortedVoxel>* tmp) {
   radixSort48(v, tmp, [](const SortedVoxel& x) { return x.morton; });
 }
 
-SortedVoxel sortedVoxel(const octomap::OcTreeKey& k, float value) {
-  return {spread3(k[0]) | spread3(k[1]) << 1 | spread3(k[2]) << 2, value, uint32_t{k[0]} << 16 | k[1]};
+uint64_t morton(const octomap::OcTreeKey& k) { return spread3(k[0]) | spread3(k[1]) << 1 | spread3(k[2]) << 2; }
+
+SortedVoxel sortedVoxel(const octomap::OcTreeKey& k, float value) { return {morton(k), value, uint32_t{k[0]} << 16 | k[1]}; }
+
+// spread3's inverse: every third bit of v, from bit 0, gathered into 16 bits.
+uint32_t compact3(uint64_t v) {
+  v &= 0x249249249249ull;
+  v = (v | v >> 2) & 0x0c30c30c30c3ull;
+  v = (v | v >> 4) & 0x00f00f00f00full;
+  v = (v | v >> 8) & 0x0000ff0000ffull;
+  v = (v | v >> 16) & 0xffff;
+  return static_cast<uint32_t>(v);
 }
+
+// An update of a batch: the voxel's Morton code in the low 48 bits, bit 63 set for a hit.
+constexpr uint64_t kMorton48 = (uint64_t{1} << 48) - 1, kHitBit = uint64_t{1} << 63;
 
 }  // namespace
 
@@ -268,8 +270,11 @@ struct OctoMapper::Scratch {
   static constexpr uint8_t kEndpoint = 1, kUpdated = 2;
   octomap::Pointcloud discrete;
   std::vector<octomap::OcTreeKey> free, occupied;
-  KeyTable<BatchVoxel> batch;
-  std::size_t batch_hint = 0;  // voxels of the last batch: the next (a rebuild again) is as large or larger
+  // A batch's updates in the order they were made: sorted stably by voxel, each voxel's
+  // updates stay in that order (a rebuild makes millions; appending them and sorting once is
+  // far cheaper than a hash table of the map's voxels, whose every lookup was a cache miss).
+  std::vector<uint64_t> batch, batch_tmp;
+  std::size_t batch_hint = 0;  // updates of the last batch: the next (a rebuild again) is as large or larger
   std::vector<SortedVoxel> sorted, sort_tmp;
 };
 
@@ -350,38 +355,41 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
     tree_->write(s.sorted, /*updates=*/true, &changed_columns_);
     return;
   }
-  // OccupancyOcTreeBase::updateNodeLogOdds on the batch's copy of each voxel (a voxel gets at
-  // most one update per scan, so the order of voxels within a scan does not matter)
-  const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
-  const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
-  if (s.batch.size() == 0) s.batch.reserve(s.batch_hint);
-  auto update = [&](const octomap::OcTreeKey& k, float delta) {
-    bool inserted = false;
-    BatchVoxel& v = s.batch.findOrInsert(pack(k), &inserted);
-    if (inserted) {
-      if (const octomap::OcTreeNode* n = tree_->search(k)) v.before = v.log_odds = n->getLogOdds();
-    }
-    v.log_odds += delta;
-    if (v.log_odds < lo) v.log_odds = lo;
-    else if (v.log_odds > hi) v.log_odds = hi;
-  };
-  for (const auto& k : s.free) update(k, miss);
-  for (const auto& k : s.occupied) update(k, hit);
+  // the voxel's updates are applied in finishBatch, in this order (a voxel gets at most one
+  // update per scan, so the order of voxels within a scan does not matter)
+  if (s.batch.empty()) s.batch.reserve(s.batch_hint + s.batch_hint / 4);  // a rebuild's map has grown since
+  for (const auto& k : s.free) s.batch.push_back(morton(k));
+  for (const auto& k : s.occupied) s.batch.push_back(morton(k) | kHitBit);
 }
 
 void OctoMapper::finishBatch() {
   Scratch& s = *scratch_;
-  if (s.batch.size() == 0) return;
+  if (s.batch.empty()) return;
+  radixSort48(&s.batch, &s.batch_tmp, [](uint64_t u) { return u & kMorton48; });
+  // OccupancyOcTreeBase::updateNodeLogOdds on a copy of each voxel, its updates in the order
+  // they were made, from what the tree holds (no node: 0, and NaN as "before")
+  const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
+  const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
   s.sorted.clear();
-  s.sorted.reserve(s.batch.size());
-  s.batch.forEach([&](uint64_t k, const BatchVoxel& v) {
-    if (v.log_odds != v.before) s.sorted.push_back(sortedVoxel(unpack(k), v.log_odds));  // NaN != anything
-  });
+  for (std::size_t i = 0; i < s.batch.size();) {
+    const uint64_t m = s.batch[i] & kMorton48;
+    const octomap::OcTreeKey k(static_cast<octomap::key_type>(compact3(m)), static_cast<octomap::key_type>(compact3(m >> 1)),
+                               static_cast<octomap::key_type>(compact3(m >> 2)));
+    float before = std::numeric_limits<float>::quiet_NaN(), log_odds = 0.0f;
+    if (const octomap::OcTreeNode* n = tree_->search(k)) before = log_odds = n->getLogOdds();
+    for (; i < s.batch.size() && (s.batch[i] & kMorton48) == m; ++i) {
+      log_odds += (s.batch[i] & kHitBit) ? hit : miss;
+      if (log_odds < lo) log_odds = lo;
+      else if (log_odds > hi) log_odds = hi;
+    }
+    if (log_odds != before) s.sorted.push_back({m, log_odds, uint32_t{k[0]} << 16 | k[1]});  // NaN != anything
+  }
   s.batch_hint = s.batch.size();
-  s.batch.release();  // a rebuild's table is large; the next batch is a rebuild again
-  sortByMorton(&s.sorted, &s.sort_tmp);
+  // kept allocated: the next batch (a rebuild again) is as large or larger, and fresh pages
+  // for it cost more than the sort
+  s.batch.clear();
   tree_->write(s.sorted, /*updates=*/false, &changed_columns_);
-  if (s.sorted.capacity() > (std::size_t{1} << 16)) s.sorted = {};  // as large as the table
+  if (s.sorted.capacity() > (std::size_t{1} << 16)) s.sorted = {};
   if (s.sort_tmp.capacity() > (std::size_t{1} << 16)) s.sort_tmp = {};
 }
 
@@ -561,7 +569,7 @@ std::size_t OctoMapper::leafCount() const { return tree_->getNumLeafNodes(); }
 
 void OctoMapper::clear() {
   max_z_ = -1e300;
-  scratch_->batch.release();
+  scratch_->batch.clear();  // its capacity stays: a rebuild follows
   changed_columns_.clear();
   tree_->clear();
   grid_ = GridMap();

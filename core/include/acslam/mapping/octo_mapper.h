@@ -11,8 +11,9 @@
 // Insertion follows octomap's insertPointCloud(discretize = true) exactly (the same voxels get
 // the same updates, and the tree is pruned the same, so the map is the same) but without its
 // per-scan hash sets, and a scan's voxels are written in one sorted descent of the tree instead
-// of one descent per voxel; a batch (a rebuild) accumulates the log-odds of every voxel in a
-// flat table and writes each voxel to the tree once, instead of once per scan.
+// of one descent per voxel; a batch (a rebuild) appends its updates to one array, sorts it
+// once by voxel (stable, so each voxel's updates keep their order) and writes each voxel to the
+// tree once, instead of once per scan.
 #pragma once
 
 #include <cstdint>
