@@ -3,6 +3,8 @@
 // Parameters: ~world (world YAML, required), ~seed (1), ~rtf (real-time factor to pace to;
 // 0 = as fast as possible; default 1), ~tf_rate (Hz, sim time, 50), ~odom_rate (50),
 // ~uav_pattern (true: UAVs fly a lawnmower over the world), ~uav_spacing (2.0 m), ~uav_speed (1.0 m/s),
+// ~uav_hold_heading (false: a UAV turns toward each waypoint; true: it keeps its heading and
+// flies sideways, as the experiment's `uav_hold_heading`),
 // ~camera_rate (Hz; 0 = the world file's), ~depth_noise (m at 1 m; < 0 = the world file's),
 // ~blur_sigma (px; < 0 = the world file's), ~uav_camera_range (m; 0 = the world file's): the
 // distributed launch sets the lockstep experiment's values (5 Hz, 0.0012, 0.9 px, 8 m).
@@ -77,6 +79,8 @@ int main(int argc, char** argv) {
   pnh.param("uav_pattern", uav_pattern, true);
   pnh.param("uav_spacing", spacing, 2.0);
   pnh.param("uav_speed", uav_speed, 1.0);
+  bool uav_hold_heading = false;
+  pnh.param("uav_hold_heading", uav_hold_heading, false);
   double camera_rate = 0.0, depth_noise = -1.0, blur_sigma = -1.0, uav_range = 0.0, wait_timeout = 60.0;
   bool wait_for_agents = false;
   pnh.param("wait_for_agents", wait_for_agents, false);
@@ -205,7 +209,7 @@ int main(int argc, char** argv) {
       AgentIo& a = io[i];
       if (!a.pattern.empty() && sim.waypointReached(i)) {
         const auto& p = a.pattern[a.next_wp++ % a.pattern.size()];
-        sim.setWaypoint(i, p.x, p.y, uav_speed);
+        sim.setWaypoint(i, p.x, p.y, uav_speed, /*face_travel=*/!uav_hold_heading);
       }
       // cmd_vel timeout (0.5 s of sim time), as robot bases do
       if (sim.robot(i).type == acslam::sim::AgentType::Ground && sim.time() - a.last_cmd.toSec() > 0.5)

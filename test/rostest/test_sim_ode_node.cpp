@@ -2,6 +2,7 @@
 // configured 50 Hz, the static map/camera frames, camera images at 10 Hz and scans, all
 // stamped in sim time; cmd_vel moves the robot.
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <geometry_msgs/Twist.h>
@@ -57,6 +58,17 @@ TEST(SimOdeNode, PublishesClockTfAndSensorsAtTheirSimRates) {
     odom_first = false;
     odom_x = m->pose.pose.position.x;
   });
+  // the UAV's true pose (~uav_hold_heading is true in sim_ode.test): it moves, its yaw does not
+  double uav_x0 = 0, uav_y0 = 0, uav_travel = 0, uav_max_yaw = 0;
+  bool uav_first = true;
+  auto u = nh.subscribe<nav_msgs::Odometry>("/uav_0/ground_truth", 500, [&](const nav_msgs::Odometry::ConstPtr& m) {
+    const auto& p = m->pose.pose;
+    if (uav_first) uav_x0 = p.position.x, uav_y0 = p.position.y;
+    uav_first = false;
+    uav_travel = std::max(uav_travel, std::hypot(p.position.x - uav_x0, p.position.y - uav_y0));
+    const double yaw = 2.0 * std::atan2(p.orientation.z, p.orientation.w);
+    uav_max_yaw = std::max(uav_max_yaw, std::fabs(std::remainder(yaw, 2 * M_PI)));
+  });
   ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("/robot_0/cmd_vel", 1);
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(4.0);
   geometry_msgs::Twist fwd;
@@ -77,6 +89,9 @@ TEST(SimOdeNode, PublishesClockTfAndSensorsAtTheirSimRates) {
   ASSERT_FALSE(static_seen.empty()) << "no static map -> robot_0/odom";
   EXPECT_DOUBLE_EQ(static_seen.front(), 1.5);  // robot_0 spawns at x = 1.5 in empty_room
   EXPECT_GT(odom_x - odom_x0, 0.3) << "cmd_vel did not move the robot";
+  ASSERT_FALSE(uav_first) << "no /uav_0/ground_truth";
+  EXPECT_GT(uav_travel, 2.0) << "the UAV did not fly its lawnmower";
+  EXPECT_LT(uav_max_yaw, 0.05) << "the UAV turned although ~uav_hold_heading is true";  // it spawns at yaw 0
   // sim time runs about 10x faster than wall time
   const double sim_span = clock.back() - clock.front();
   EXPECT_GT(sim_span, 15.0);
