@@ -136,7 +136,7 @@ TEST(FuzzTargets, NonScalarKeysAreNamedErrors) {
 TEST(ExperimentSettings, SlamKnobsReachEveryAgentsSlam) {
   const acslam::experiment::Settings s = acslam::experiment::parseSettings(
       YAML::Load("experiment:\n  orb_features: 250\n  orb_levels: 3\n  orb_fast_threshold: 20\n"
-                 "  keyframe_rotation_deg: 25\n  map_rebuild_interval: 240\n"),
+                 "  keyframe_rotation_deg: 25\n  keyframe_translation: 0.4\n  map_rebuild_interval: 240\n"),
       "m.yaml");
   for (const auto type : {acslam::sim::AgentType::Ground, acslam::sim::AgentType::Uav}) {
     acslam::sim::RobotSpec r;
@@ -148,6 +148,8 @@ TEST(ExperimentSettings, SlamKnobsReachEveryAgentsSlam) {
     EXPECT_EQ(p.orb.fast_threshold, 20);
     EXPECT_EQ(p.tracker.kf_rotation_deg, 25.0);
     EXPECT_EQ(p.rebuild_min_interval, 240.0);
+    // the ground robots' keyframe distance; a UAV keeps the one its altitude gives
+    EXPECT_EQ(p.tracker.kf_translation, type == acslam::sim::AgentType::Ground ? 0.4 : acslam::sim::uavKeyframeTranslation(r));
   }
   // the defaults are the SLAM's own
   const acslam::experiment::Settings d = acslam::experiment::parseSettings(YAML::Load("experiment: {}"), "m.yaml");
@@ -157,6 +159,7 @@ TEST(ExperimentSettings, SlamKnobsReachEveryAgentsSlam) {
   EXPECT_EQ(p.orb.fast_threshold, acslam::OrbParams().fast_threshold);
   EXPECT_EQ(p.tracker.kf_rotation_deg, acslam::TrackerParams().kf_rotation_deg);
   EXPECT_EQ(p.rebuild_min_interval, acslam::AgentSlamParams().rebuild_min_interval);
+  EXPECT_EQ(p.tracker.kf_translation, acslam::TrackerParams().kf_translation);
 
   auto error = [](const std::string& yaml) {
     return errorOf([&] { acslam::experiment::parseSettings(YAML::Load(yaml), "m.yaml"); });
@@ -167,6 +170,8 @@ TEST(ExperimentSettings, SlamKnobsReachEveryAgentsSlam) {
             "m.yaml: line 2: experiment.orb_fast_threshold = '12.5': out of range [1, 100] (an integer)");
   EXPECT_EQ(error("experiment:\n  keyframe_rotation_deg: 0.5\n"),
             "m.yaml: line 2: experiment.keyframe_rotation_deg = '0.5': out of range [1, 90]");
+  EXPECT_EQ(error("experiment:\n  keyframe_translation: 0.01\n"),
+            "m.yaml: line 2: experiment.keyframe_translation = '0.01': out of range [0.05, 5]");
   EXPECT_EQ(error("experiment:\n  map_rebuild_interval: -1\n"),
             "m.yaml: line 2: experiment.map_rebuild_interval = '-1': out of range [0, 1e+06]");
 }

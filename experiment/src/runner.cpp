@@ -206,6 +206,7 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const si
   p.orb.fast_threshold = st.orb_fast_threshold;
   p.rebuild_min_interval = st.map_rebuild_interval;
   p.tracker.kf_rotation_deg = st.keyframe_rotation_deg;
+  p.tracker.kf_translation = st.keyframe_translation;  // (a UAV's is set below)
   p.tracker.odom_fusion = st.odom_fusion;
   p.tracker.ransac.inlier_threshold = r.type == AgentType::Uav ? st.uav_inlier_threshold : st.inlier_threshold;
   if (st.inlier_sigma_px > 0) {

@@ -110,6 +110,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"orb_levels", {&levels, 1, 8, true}},
                {"orb_fast_threshold", {&fast, 1, 100, true}},
                {"keyframe_rotation_deg", {&s.keyframe_rotation_deg, 1, 90, false}},
+               {"keyframe_translation", {&s.keyframe_translation, 0.05, 5, false}},
                {"map_rebuild_interval", {&s.map_rebuild_interval, 0, 1e6, false}},
                {"odom_fusion", {nullptr, 0, 0, false, &s.odom_fusion}},
                {"inlier_threshold", {&s.inlier_threshold, 0.005, 1, false}},

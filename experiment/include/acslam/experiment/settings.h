@@ -21,6 +21,9 @@ struct Settings {
   int orb_levels = 4;              // pyramid levels of ORB (OrbParams::levels)
   int orb_fast_threshold = 12;     // FAST threshold of ORB (OrbParams::fast_threshold)
   double keyframe_rotation_deg = 15.0;  // rotation from the reference keyframe that makes a keyframe (TrackerParams::kf_rotation_deg)
+  // distance from the reference keyframe that makes a keyframe, ground robots (TrackerParams::
+  // kf_translation; a UAV's follows its altitude and camera, sim::uavKeyframeTranslation)
+  double keyframe_translation = 0.25;
   double map_rebuild_interval = 120.0;  // s between map rebuilds after loop closures (AgentSlamParams::rebuild_min_interval)
   bool odom_fusion = true;         // the tracker fuses each frame with the odometry (TrackerParams)
   // RANSAC inlier threshold of the tracker (RansacParams::inlier_threshold, m) for the ground
