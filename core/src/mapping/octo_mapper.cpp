@@ -276,6 +276,7 @@ struct OctoMapper::Scratch {
   std::vector<uint64_t> batch, batch_tmp;
   std::size_t batch_hint = 0;  // updates of the last batch: the next (a rebuild again) is as large or larger
   std::vector<SortedVoxel> sorted, sort_tmp;
+  std::vector<uint32_t> column_tmp;
 };
 
 OctoMapper::OctoMapper(const OctoMapperParams& params)
@@ -531,7 +532,8 @@ std::size_t OctoMapper::updateGrid() {
   // Unique changed columns, in (kx, ky) order: the grid grows in the order they are visited, so
   // the order is part of the result. A sorted vector, not a set: a rebuild changes every column.
   std::vector<uint32_t>& columns = changed_columns_;
-  std::sort(columns.begin(), columns.end());
+  // (radix: after a rebuild these are millions, one per voxel written)
+  radixSort48(&columns, &scratch_->column_tmp, [](uint32_t c) { return uint64_t{c}; });
   columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
   const std::size_t n = columns.size();
   if (n == 0) return 0;
