@@ -1,6 +1,8 @@
 // GridMap geometry, map_server loading semantics on the real maps and on hand-made images,
 // corrupt inputs, saving, and the partial-map (line of sight) helper.
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -181,4 +183,36 @@ TEST(MapTools, RevealStopsAtWallsAndRadius) {
   EXPECT_EQ(seen.at(6, 2), -1);   // behind the wall
   EXPECT_EQ(seen.at(9, 0), -1);   // beyond the radius
   EXPECT_EQ(seen.at(0, 2), 0);    // within 0.45 m on the other side
+}
+
+// distanceExceeds(a, b, r) is distance(a, b) > r to the bit: on random points, on radii equal
+// to the distance and one ulp either side of it, and on degenerate radii.
+TEST(Types, DistanceExceedsIsTheHypotComparison) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coord(-50.0, 50.0), scale(-12.0, 3.0);
+  long checked = 0, at_boundary = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double s = std::pow(10.0, scale(rng));
+    const Point2D a{coord(rng) * s, coord(rng) * s}, b{coord(rng) * s, coord(rng) * s};
+    const double d = distance(a, b);
+    for (const double r : {d, std::nextafter(d, 0.0), std::nextafter(d, 1e300), d * (1 + 5e-10), d * (1 - 5e-10),
+                           coord(rng) * s + 50.0 * s}) {
+      ASSERT_EQ(distanceExceeds(a, b, r), d > r) << a.x << " " << a.y << " " << b.x << " " << b.y << " r " << r;
+      ++checked;
+      at_boundary += r == d;
+    }
+  }
+  EXPECT_GT(at_boundary, 100000);
+  const Point2D o{0, 0}, p{3, 4};
+  EXPECT_TRUE(distanceExceeds(o, p, 4.999999));
+  EXPECT_FALSE(distanceExceeds(o, p, 5.0));
+  EXPECT_TRUE(distanceExceeds(o, p, 0.0));
+  EXPECT_TRUE(distanceExceeds(o, p, -1.0));
+  EXPECT_FALSE(distanceExceeds(o, o, 0.0));
+  EXPECT_FALSE(distanceExceeds(o, p, 1e200));
+  EXPECT_TRUE(distanceExceeds(o, p, 1e-200));
+  EXPECT_FALSE(distanceExceeds(o, p, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(distanceExceeds(o, p, std::numeric_limits<double>::infinity()));
+  EXPECT_TRUE(distanceExceeds(o, {std::numeric_limits<double>::infinity(), 0}, 1e300));
+  RecordProperty("checked", static_cast<int>(checked));
 }

@@ -204,7 +204,7 @@ bool MeanShiftFilter::passes(const GridMap& map, const Point2D& p) const {
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) {
       if (!map.inBounds(cc.x + dx, cc.y + dy)) continue;
-      if (distance(map.cellCenter(cc.x + dx, cc.y + dy), p) > clearance_) continue;
+      if (distanceExceeds(map.cellCenter(cc.x + dx, cc.y + dy), p, clearance_)) continue;
       if (thr_.isOccupied(map.at(cc.x + dx, cc.y + dy))) return false;
     }
   return unknownAreaDisc(map, p, gain_radius_) >= min_gain_;
@@ -228,8 +228,9 @@ Frontiers MeanShiftFilter::filter(const ExplorationContext& context, Frontiers f
     const Frontier* best = nullptr;
     double best_d = 0;
     for (const Frontier& q : frontiers) {
+      if (distanceExceeds(q.point, c.point, bandwidth_)) continue;
       const double d = distance(q.point, c.point);
-      if (d > bandwidth_ || (best && d >= best_d) || !passes(*map, q.point)) continue;
+      if ((best && d >= best_d) || !passes(*map, q.point)) continue;
       best = &q;
       best_d = d;
     }

@@ -92,7 +92,7 @@ void forDisc(const GridMap& map, const Point2D& p, double radius, F&& f) {
   for (int y = c.y - r; y <= c.y + r; ++y)
     for (int x = c.x - r; x <= c.x + r; ++x) {
       const Point2D q = map.cellCenter(x, y);
-      if (distance(p, q) > radius + 1e-9) continue;
+      if (distanceExceeds(p, q, radius + 1e-9)) continue;
       f(map.inBounds(x, y) ? map.at(x, y) : GridMap::kUnknown);
     }
 }
