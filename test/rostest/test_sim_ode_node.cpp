@@ -1,6 +1,6 @@
 // rostest: sim_ode publishes /clock every 10 ms of sim time, odom -> base_link tf at the
 // configured 50 Hz, the static map/camera frames, camera images at 10 Hz and scans, all
-// stamped in sim time; cmd_vel moves the robot.
+// stamped in sim time; cmd_vel moves the robot; the UAV keeps its heading (~uav_hold_heading).
 #include <algorithm>
 #include <cmath>
 #include <vector>

@@ -17,10 +17,9 @@ uint64_t pack(const octomap::OcTreeKey& k) {
   return (uint64_t{1} << 63) | uint64_t{k[0]} | (uint64_t{k[1]} << 16) | (uint64_t{k[2]} << 32);
 }
 
-// Open addressing with linear probing over packed keys, at most half full. octomap's KeySet
-// (a node-based hash set) allocates per voxel, which made malloc the top of the profile. A key
-// and its value share a slot: a rebuild's table holds every voxel of the map, far beyond the
-// caches, and each lookup then costs one cache miss instead of two.
+// Open addressing with linear probing over packed keys, at most half full: a scan's voxels.
+// octomap's KeySet (a node-based hash set) allocates per voxel, which made malloc the top of the
+// profile. A key and its value share a slot (one cache miss per lookup instead of two).
 template <class V>
 class KeyTable {
  public:
@@ -38,26 +37,11 @@ class KeyTable {
     }
     return slots_[i].value;
   }
-  // room for n keys without growing (the table doubles up to it now, not step by step later)
-  void reserve(std::size_t n) {
-    std::size_t cap = 1024;
-    while (cap < 2 * n) cap *= 2;
-    if (cap > slots_.size()) grow(cap);
-  }
   void clear() {
     for (Slot& s : slots_) s.key = 0;
     size_ = 0;
   }
-  void release() {
-    slots_ = {};
-    size_ = 0;
-  }
   std::size_t size() const { return size_; }
-  template <class F>
-  void forEach(F&& f) const {
-    for (const Slot& s : slots_)
-      if (s.key != 0) f(s.key, s.value);
-  }
 
  private:
   struct Slot {
@@ -150,7 +134,7 @@ struct SortedVoxel {
 
 // Ascending by a 48-bit key, LSD radix in bytes (a pass whose byte is the same for every item
 // is skipped: a map spans a small part of the key space, so the high bytes of its Morton codes
-// agree). Stable; with unique keys (a batch's or a scan's voxels) the order is std::sort's.
+// agree). Stable: equal keys (a batch's updates of one voxel) keep their order.
 template <class T, class Key>
 void radixSort48(std::vector<T>* v, std::vector<T>* tmp, Key key) {
   if (v->size() < 256) {
@@ -386,8 +370,8 @@ void OctoMapper::finishBatch() {
     if (log_odds != before) s.sorted.push_back({m, log_odds, uint32_t{k[0]} << 16 | k[1]});  // NaN != anything
   }
   s.batch_hint = s.batch.size();
-  // kept allocated: the next batch (a rebuild again) is as large or larger, and fresh pages
-  // for it cost more than the sort
+  // batch and batch_tmp stay allocated (8 bytes per update each): the next batch, a rebuild
+  // again, is as large or larger
   s.batch.clear();
   tree_->write(s.sorted, /*updates=*/false, &changed_columns_);
   if (s.sorted.capacity() > (std::size_t{1} << 16)) s.sorted = {};
