@@ -10,8 +10,10 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -29,13 +31,44 @@ inline std::string warehouseMap() { return sharedDir() + "/maps/aws_small_wareho
 
 inline bool fileExists(const std::string& p) { return std::ifstream(p).good(); }
 
-// A fresh temporary directory per call.
+// The directories makeTempDir made, removed with their contents when the test binary exits,
+// unless a test failed or ACSLAM_KEEP_TEST_DIRS is set: then they stay, and their paths are
+// printed, for a look at what the failing test wrote.
+class TempDirs {
+ public:
+  static TempDirs& instance() {
+    static TempDirs dirs;  // constructed after gtest's UnitTest (in a test), so destroyed before it
+    return dirs;
+  }
+  void add(const std::string& dir) { dirs_.push_back(dir); }
+  TempDirs(const TempDirs&) = delete;
+  TempDirs& operator=(const TempDirs&) = delete;
+  ~TempDirs() {
+    const bool failed = ::testing::UnitTest::GetInstance()->Failed();
+    if (failed || std::getenv("ACSLAM_KEEP_TEST_DIRS")) {
+      for (const std::string& d : dirs_) std::fprintf(stderr, "acslam test: kept %s\n", d.c_str());
+      return;
+    }
+    for (const std::string& d : dirs_) {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+      if (ec) std::fprintf(stderr, "acslam test: could not remove %s: %s\n", d.c_str(), ec.message().c_str());
+    }
+  }
+
+ private:
+  TempDirs() = default;
+  std::vector<std::string> dirs_;
+};
+
+// A fresh temporary directory per call (removed at exit, see TempDirs).
 inline std::string makeTempDir() {
   std::string tmpl = "/tmp/acslam_test_XXXXXX";
   std::vector<char> buf(tmpl.begin(), tmpl.end());
   buf.push_back('\0');
   const char* d = mkdtemp(buf.data());
   if (!d) throw std::runtime_error("mkdtemp failed");
+  TempDirs::instance().add(d);
   return d;
 }
 
