@@ -143,7 +143,7 @@ foreach(lib ${ACSLAM_PLUGIN_LIBS})
 endforeach()
 
 # --- experiment: simulator + SLAM + executor, plain C++ ---------------------------------------
-add_library(acslam_experiment experiment/src/runner.cpp experiment/src/settings.cpp)
+add_library(acslam_experiment experiment/src/runner.cpp experiment/src/settings.cpp experiment/src/uav_survey.cpp)
 target_compile_options(acslam_experiment PRIVATE ${ACSLAM_WARNINGS})
 target_link_libraries(acslam_experiment acslam_sim acslam_core ${OpenCV_LIBS} yaml-cpp)
 

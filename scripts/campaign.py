@@ -14,7 +14,9 @@ the finished runs and redoes the rest (resume). A failed run is recorded in
 DIR/<world>/<method>/seed_<N>.failed/ (error.txt, log.txt) and does not stop the others; it is
 retried on the next call. Exit code: 0 when every run succeeded, 1 when one failed, 2 for bad
 input, 130 when interrupted. `one` runs a single combination the same way (the Slurm array
-tasks call it). --slurm FILE writes a job-array script instead of running.
+tasks call it). --slurm FILE writes a job-array script instead of running. The runs of one
+world and seed share the UAVs' offline survey through DIR/uav_surveys/ (acslam_experiment
+--uav-survey-dir): the first flies it, the others read it, with the same results.
 
 Needs the package environment (source .build/devel/setup.bash; `scripts/acslam campaign` does it).
 The binaries are taken from $ACSLAM_WS (default .build) unless $ACSLAM_EXPERIMENT / $ACSLAM_SIM_CLI
@@ -74,6 +76,9 @@ def resolve(kind, value):
     return value, (path if kind == "world" else value)
 
 
+SURVEY_DIR = "uav_surveys"
+
+
 class Run:
     def __init__(self, world, world_arg, method, method_arg, seed, duration, out):
         self.world, self.world_arg = world, world_arg
@@ -82,6 +87,9 @@ class Run:
         self.parent = os.path.join(out, world, method)
         self.final = os.path.join(self.parent, "seed_%d" % seed)
         self.failed = self.final + ".failed"
+        # the UAVs' offline surveys, flown by the first run of a world and seed and read by the
+        # others (the paper's offline drone maps, the same for every method)
+        self.surveys = os.path.join(out, SURVEY_DIR)
 
     @property
     def name(self):
@@ -103,7 +111,7 @@ class Run:
 
     def command(self, exe, out):
         return [exe, "--world", self.world_arg, "--method", self.method_arg, "--seed", str(self.seed),
-                "--duration", repr(self.duration), "--out", out]
+                "--duration", repr(self.duration), "--out", out, "--uav-survey-dir", self.surveys]
 
 
 def die_with_parent():
@@ -296,8 +304,10 @@ def build_runs(args):
     if not args.duration > 0:
         raise InputError("--duration %g must be > 0" % args.duration)
     out = os.path.abspath(args.out)
-    # seed by seed, so that an interrupted campaign has whole seeds of every world and method
-    runs = [Run(wk, wa, mk, ma, s, args.duration, out) for s in seeds for wk, wa in worlds for mk, ma in methods]
+    # seed by seed, so that an interrupted campaign has whole seeds of every world and method;
+    # within a seed the worlds alternate, so that runs started together fly different UAV
+    # surveys and the later ones of each world read them
+    runs = [Run(wk, wa, mk, ma, s, args.duration, out) for s in seeds for mk, ma in methods for wk, wa in worlds]
     return worlds, runs, out
 
 

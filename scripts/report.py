@@ -80,7 +80,7 @@ def discover(root):
     runs, failed, problems = [], {}, []
     for world in sorted(os.listdir(root)):
         wdir = os.path.join(root, world)
-        if not os.path.isdir(wdir) or world.startswith(".") or world == "report":
+        if not os.path.isdir(wdir) or world.startswith(".") or world in ("report", "uav_surveys"):
             continue
         for method in sorted(os.listdir(wdir)):
             mdir = os.path.join(wdir, method)

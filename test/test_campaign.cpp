@@ -46,6 +46,15 @@ TEST(Campaign, TinyCampaignReportAndResume) {
       for (const char* f : {"summary.json", "timeseries.csv", "goals.csv", "map.png", "merged_map.yaml", "log.txt"})
         EXPECT_TRUE(fileExists(dir + "/two_rooms/" + m + "/" + s + "/" + f)) << m << "/" << s << "/" << f;
   EXPECT_TRUE(fileExists(dir + "/campaign.json"));
+  // the UAV's survey, once per world and seed: of the two methods of a seed (started together,
+  // the second waits for the first's survey) one flew it and one read it
+  EXPECT_EQ(runCommand("ls " + dir + "/uav_surveys/uav_survey_*.bin | wc -l").out, "2\n");
+  for (const char* s : {"seed_1", "seed_2"}) {
+    int reused = 0;
+    for (const char* m : {"ours", "dcm"})
+      reused += has(readFile(dir + "/two_rooms/" + m + "/" + s + "/summary.json"), "\"uav_survey_reused\": true");
+    EXPECT_EQ(reused, 1) << s;
+  }
 
   r = runCommand("/usr/bin/python3 " + sourceDir() + "/scripts/report.py " + dir);
   ASSERT_EQ(r.exit_code, 0) << r.out;

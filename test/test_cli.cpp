@@ -2,6 +2,7 @@
 // error, non-zero exit, never a crash).
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -495,6 +496,106 @@ TEST(ExperimentCli, OfflineUavSurveyLeavesTheGroundRunUnchanged) {
   r = runCommand(exp + " --world " + world + " --method " + dir + "/online.yaml --duration 10 --faults " + dir +
                  "/uav_fault.yaml --out " + dir + "/fault_online");
   EXPECT_EQ(r.exit_code, 0) << r.out;
+}
+
+// --uav-survey-dir: the first run flies the UAV's survey and keeps it, the next of the same
+// world, seed and survey settings reads it (another method too), and every result is the same
+// as a run that flies its own; other survey settings or another seed fly again; a damaged
+// survey file is an error naming it.
+TEST(ExperimentCli, SharedUavSurveyGivesTheSameRun) {
+  const std::string exp = ACSLAM_EXPERIMENT_CLI;
+  const std::string dir = makeTempDir();
+  const std::string world = sourceDir() + "/worlds/two_rooms.yaml", surveys = dir + "/surveys";
+  auto run = [&](const std::string& method, int seed, const std::string& out, bool shared) {
+    return runCommand(exp + " --world " + world + " --method " + method + " --duration 30 --seed " + std::to_string(seed) +
+                      " --out " + dir + "/" + out + (shared ? " --uav-survey-dir " + surveys : std::string()));
+  };
+  auto files = [&]() {
+    std::vector<std::string> f;
+    for (const auto& e : std::filesystem::directory_iterator(surveys))
+      if (e.path().extension() == ".bin") f.push_back(e.path().string());
+    return f;
+  };
+  // summary.json without its wall-clock lines and the reuse flag; timeseries.csv without wall_s
+  auto summary = [&](const std::string& out) {
+    std::istringstream in(readFile(dir + "/" + out + "/summary.json"));
+    std::string line, kept;
+    while (std::getline(in, line)) {
+      bool wall = false;
+      for (const char* k : {"\"wall_s\"", "\"rtf\"", "\"decision_cycle_ms", "\"wall_breakdown_s\"", "\"peak_rss_mb\"",
+                            "\"uav_survey_reused\""})
+        wall = wall || has(line, k);
+      if (!wall) kept += line + "\n";
+    }
+    return kept;
+  };
+  auto series = [&](const std::string& out) {
+    std::istringstream in(readFile(dir + "/" + out + "/timeseries.csv"));
+    std::string line, kept;
+    while (std::getline(in, line)) {
+      const auto a = line.find(','), b = line.find(',', a + 1);
+      kept += line.substr(0, a) + line.substr(b) + "\n";
+    }
+    return kept;
+  };
+  auto same = [&](const std::string& a, const std::string& b) {
+    EXPECT_EQ(summary(a), summary(b)) << a << " / " << b;
+    EXPECT_EQ(series(a), series(b)) << a << " / " << b;
+    EXPECT_EQ(readFile(dir + "/" + a + "/goals.csv"), readFile(dir + "/" + b + "/goals.csv")) << a << " / " << b;
+    EXPECT_EQ(readFile(dir + "/" + a + "/merged_map.pgm"), readFile(dir + "/" + b + "/merged_map.pgm")) << a << " / " << b;
+  };
+  auto reused = [&](const std::string& out) { return YAML::LoadFile(dir + "/" + out + "/summary.json")["uav_survey_reused"].as<bool>(); };
+
+  auto r = run("ours", 3, "own", false);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  r = run("ours", 3, "first", true);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "UAV survey done: ")) << r.out;
+  EXPECT_TRUE(has(r.out, ", kept in " + surveys + "/uav_survey_")) << r.out;
+  ASSERT_EQ(files().size(), 1u);
+  r = run("ours", 3, "second", true);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "UAV survey (the paper's offline drone map): read from " + files()[0])) << r.out;
+  EXPECT_FALSE(has(r.out, "UAV survey done")) << r.out;
+  EXPECT_FALSE(reused("own"));
+  EXPECT_FALSE(reused("first"));
+  EXPECT_TRUE(reused("second"));
+  same("own", "first");
+  same("own", "second");
+  // another method reads it: its run equals its own-survey run
+  ASSERT_EQ(run("dcm", 3, "dcm_own", false).exit_code, 0);
+  ASSERT_EQ(run("dcm", 3, "dcm_shared", true).exit_code, 0);
+  EXPECT_TRUE(reused("dcm_shared"));
+  same("dcm_own", "dcm_shared");
+  EXPECT_EQ(files().size(), 1u);
+  // another seed, or a survey setting changed: a survey of its own
+  ASSERT_EQ(run("ours", 4, "seed4", true).exit_code, 0);
+  EXPECT_FALSE(reused("seed4"));
+  EXPECT_EQ(files().size(), 2u);
+  std::string preset = readFile(sourceDir() + "/config/methods/ours.yaml");
+  const auto at = preset.find("\nexperiment:\n");
+  ASSERT_NE(at, std::string::npos);
+  preset.insert(at + 13, "  uav_speed: 1.5\n");
+  writeFile(dir + "/speed.yaml", preset);
+  ASSERT_EQ(run(dir + "/speed.yaml", 3, "speed", true).exit_code, 0);
+  EXPECT_FALSE(reused("speed"));
+  EXPECT_EQ(files().size(), 3u);
+  // a damaged survey file (cut short, or not one at all): exit 1 naming it, earlier runs kept
+  const std::vector<std::string> all = files();
+  for (int damage = 0; damage < 2; ++damage) {
+    for (const std::string& f : all) {
+      const std::string bytes = readFile(f);
+      writeFile(f, damage == 0 ? bytes.substr(0, bytes.size() / 2) : std::string("not a survey\n"));
+    }
+    r = run("ours", 3, "damaged", true);
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_TRUE(has(r.out, surveys + "/uav_survey_")) << r.out;
+    EXPECT_TRUE(has(r.out, ": not a complete acslam UAV survey file (")) << r.out;
+    EXPECT_TRUE(has(r.out, "delete it and the next run flies the survey again")) << r.out;
+    EXPECT_FALSE(fileExists(dir + "/damaged/summary.json"));
+  }
+  EXPECT_TRUE(fileExists(dir + "/first/summary.json"));
+  EXPECT_TRUE(fileExists(dir + "/second/summary.json"));
 }
 
 // Results are never lost: an output folder that cannot be created or a disk without room is a

@@ -5,6 +5,8 @@
 #include <dirent.h>
 
 #include <algorithm>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -174,6 +176,39 @@ TEST(ExperimentSettings, SlamKnobsReachEveryAgentsSlam) {
             "m.yaml: line 2: experiment.keyframe_translation = '0.01': out of range [0.05, 5]");
   EXPECT_EQ(error("experiment:\n  map_rebuild_interval: -1\n"),
             "m.yaml: line 2: experiment.map_rebuild_interval = '-1': out of range [0, 1e+06]");
+}
+
+// Every experiment: key the parser accepts either changes the UAV survey's key (the survey
+// reads it: a shared survey must not be reused across it) or is one the survey does not read.
+// The accepted keys come from the parser's own error, so a new key is checked here too.
+TEST(ExperimentSettings, EverySurveySettingIsInTheSurveyKey) {
+  const std::string err = errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  bogus: 1\n"), "m.yaml"); });
+  const auto open = err.find("(accepted: "), close = err.rfind(')');
+  ASSERT_NE(open, std::string::npos) << err;
+  std::vector<std::string> keys;
+  std::stringstream list(err.substr(open + 11, close - open - 11));
+  for (std::string k; std::getline(list, k, ',');) keys.push_back(k.substr(k.find_first_not_of(' ')));
+  ASSERT_GE(keys.size(), 15u) << err;
+  const std::set<std::string> not_read = {"control_rate", "sample_period"};  // the ground robots' loop, the CSV
+  const acslam::experiment::Settings d = acslam::experiment::parseSettings(YAML::Load("experiment: {}"), "m.yaml");
+  const std::string base = acslam::experiment::surveySettingsKey(d);
+  for (const std::string& k : keys) {
+    // another valid value: a boolean flipped, else the first of a few numbers the range accepts
+    std::string changed;
+    for (const char* v : {"false", "true", "3", "0.3", "0.07", "7", "1.7", "60"}) {
+      try {
+        const auto s = acslam::experiment::parseSettings(YAML::Load("experiment:\n  " + k + ": " + v + "\n"), "m.yaml");
+        const std::string key = acslam::experiment::surveySettingsKey(s);
+        if (key != base || not_read.count(k)) {
+          changed = key;
+          break;
+        }
+      } catch (const acslam::ConfigError&) {
+      }
+    }
+    if (not_read.count(k)) continue;
+    EXPECT_NE(changed, "") << "experiment." << k << " does not change the UAV survey's key (surveySettingsKey)";
+  }
 }
 
 // The tracker's RANSAC inlier threshold per agent type, and the UAV's heading mode.

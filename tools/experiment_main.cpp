@@ -21,9 +21,11 @@ struct UsageError : acslam::Error {
 
 const char* kUsage =
     "usage: acslam_experiment --world W.yaml [--method NAME|FILE] [--seed N] [--duration S] [--out DIR] [--no-images]\n"
-    "                         [--faults FAULTS.yaml] [--bench]\n"
+    "                         [--faults FAULTS.yaml] [--uav-survey-dir DIR] [--bench]\n"
     "  method: a preset of config/methods (ours, mexp, dcm) or a YAML file (default ours)\n"
     "  --faults: inject faults (camera_blackout, wheel_slip, unresponsive) into the simulator\n"
+    "  --uav-survey-dir: read the UAVs' offline survey from DIR when a run of the same world, seed, UAV settings\n"
+    "    and build flew it, else fly it and keep it there (the methods of a campaign share their surveys)\n"
     "  --bench: end with a line BENCH {json} (rtf, coverage, decision cycle per stage, peak RSS)\n";
 
 bool g_bench = false;
@@ -61,6 +63,7 @@ acslam::ExperimentRequest parse(const std::vector<std::string>& a) {
     else if (a[i - 1] == "--method") r.method = v;
     else if (a[i - 1] == "--out") r.out = v;
     else if (a[i - 1] == "--faults") r.faults = v;
+    else if (a[i - 1] == "--uav-survey-dir") r.uav_survey_dir = v;
     else if (a[i - 1] == "--duration") {
       r.duration = number("--duration", v);
       if (!(r.duration > 0)) throw UsageError("--duration '" + v + "' must be > 0");

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "acslam/errors.h"
+#include "acslam/experiment/uav_survey.h"
 #include "acslam/report.h"
 #include "acslam/fs_utils.h"
 #include "acslam/map_io.h"
@@ -125,7 +126,7 @@ std::string Summary::toJson() const {
   o << std::fixed << std::setprecision(4);
   o << "{\n  \"world\": \"" << jsonEscape(world) << "\",\n  \"method\": \"" << jsonEscape(method) << "\",\n  \"seed\": " << seed
     << ",\n  \"duration_s\": " << duration_s << ",\n  \"wall_s\": " << wall_s << ",\n  \"rtf\": " << rtf
-    << ",\n  \"uav_survey_s\": " << uav_survey_s
+    << ",\n  \"uav_survey_s\": " << uav_survey_s << ",\n  \"uav_survey_reused\": " << (uav_survey_reused ? "true" : "false")
     << ",\n  \"coverage_pct\": " << coverage_pct << ",\n  \"coverage_ground_pct\": " << coverage_ground_pct
     << ",\n  \"coverage_free_pct\": " << coverage_free_pct
     << ",\n  \"free_area_m2\": " << free_area_m2 << ",\n  \"iou_area_m2\": " << iou_area_m2
@@ -309,16 +310,26 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
       pattern[i] = sim::lawnmower(world->geometry->contentBounds(), st.lawnmower_spacing, 0.5);
       any_uav = true;
     }
+  // After the UAVs' offline survey, what the run reads of each surveyed UAV comes from its
+  // SurveyedUav (flown here or read from Options::uav_survey_dir): the same either way.
+  std::vector<const SurveyedUav*> surveyed(n, nullptr);
   // with_graph: the pose-graph views, which only the decision cycles read (for ground robots:
   // the UAV makes no decisions); a view is rebuilt after each loop closure, too costly per control step
   auto inputs = [&](bool with_graph) {
     std::vector<AgentInput> in(n);
     for (std::size_t i = 0; i < n; ++i) {
-      in[i].pose = slam[i]->basePose();
-      in[i].state = slam[i]->tracker().state();
-      in[i].dopt = slam[i]->dOptimality();
-      in[i].grid = &slam[i]->grid();
-      if (with_graph && !team[i].is_uav) in[i].graph = &slam[i]->graphView();
+      if (const SurveyedUav* u = surveyed[i]) {
+        in[i].pose = u->pose;
+        in[i].state = u->state;
+        in[i].dopt = u->dopt;
+        in[i].grid = &u->grid;
+      } else {
+        in[i].pose = slam[i]->basePose();
+        in[i].state = slam[i]->tracker().state();
+        in[i].dopt = slam[i]->dOptimality();
+        in[i].grid = &slam[i]->grid();
+        if (with_graph && !team[i].is_uav) in[i].graph = &slam[i]->graphView();
+      }
       in[i].scan = scans[i];
     }
     return in;
@@ -356,6 +367,8 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
   const auto t_start = Clock::now();
   double survey_s = 0, survey_cameras_s = 0, survey_wall_s = 0;
   std::vector<double> survey_distance(n, 0.0);
+  UavSurvey survey_result;
+  bool survey_reused = false;
   if (st.uav_offline && any_uav) {
     for (const sim::Fault& f : simulator.faults())
       if (simulator.robot(f.agent_index).type == AgentType::Uav)
@@ -363,58 +376,115 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
                           std::string("fault ") + toString(f.type) + " on " + f.agent +
                               ": the UAV's map is built before the experiment (experiment.uav_offline: true); "
                               "set uav_offline: false in the method preset to fault a UAV that flies during it");
-    // The paper's offline drone map: the UAVs fly their patterns once, in a simulator of their
-    // own, before the ground robots start (their cameras and lasers stay off meanwhile). The
-    // experiment's simulator then keeps each UAV hovering at its start with its sensors off.
-    sim::Simulator survey(*world, {simulator.stepSize(), opt.seed});
+    // the UAVs that fly a survey (a lawnmower pattern), in team order
+    std::vector<std::size_t> flyers;
     for (std::size_t i = 0; i < n; ++i)
-      if (simulator.robot(i).type != AgentType::Uav) survey.setSensorsEnabled(i, false);
-    survey.onCamera([&](std::size_t i, const sim::CameraFrame& f) { processFrame(survey, i, f); });
-    // bound: twice the pattern's length at the UAV's speed, plus a minute
-    double longest = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      double len = 0;
-      for (std::size_t k = 1; k < pattern[i].size(); ++k) len += distance(pattern[i][k - 1], pattern[i][k]);
-      if (!pattern[i].empty()) len += distance(pattern[i][0], {simulator.robot(i).pose.x, simulator.robot(i).pose.y});
-      longest = std::max(longest, len);
-    }
-    const double limit = 2.0 * longest / st.uav_speed + 60.0;
-    const long report_every = std::max(1L, std::lround(60.0 / survey.stepSize()));
-    progress << "UAV survey (the paper's offline drone map): " << std::fixed << std::setprecision(0) << longest
-             << " m of lawnmower at " << std::setprecision(1) << st.uav_speed << " m/s before the ground robots start"
-             << std::endl;
-    for (long k = 0;; ++k) {
-      bool done = true;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (pattern[i].empty()) continue;
-        if (!survey.waypointReached(i)) {
-          done = false;
-        } else if (next_wp[i] < pattern[i].size()) {
-          survey.setWaypoint(i, pattern[i][next_wp[i]].x, pattern[i][next_wp[i]].y, st.uav_speed, !st.uav_hold_heading);
-          ++next_wp[i];
-          done = false;
+      if (!pattern[i].empty()) flyers.push_back(i);
+    std::string survey_file;
+    std::unique_ptr<SurveyLock> survey_lock;  // held until the survey file is written
+    if (!opt.uav_survey_dir.empty()) {
+      makeDirectories(opt.uav_survey_dir, "--uav-survey-dir");
+      survey_result.key = surveyKey(world->spec.file, opt.seed, simulator.stepSize(), st);
+      survey_file = surveyPath(opt.uav_survey_dir, survey_result.key);
+      survey_lock = std::make_unique<SurveyLock>(survey_file);  // a concurrent run flying it: wait for its file
+      if (std::ifstream(survey_file).good()) {
+        UavSurvey cached = loadSurvey(survey_file);
+        bool match = cached.key == survey_result.key && cached.uavs.size() == flyers.size();
+        for (std::size_t u = 0; match && u < flyers.size(); ++u) match = cached.uavs[u].name == team[flyers[u]].name;
+        if (match) {
+          survey_result = std::move(cached);
+          survey_reused = true;
+        } else {
+          progress << "UAV survey: " << survey_file << " holds another survey (a hash collision): flying it again"
+                   << std::endl;
         }
       }
-      if (done) break;
-      if (survey.time() > limit)
-        throw Error(opt.world + ": the UAV survey did not finish its lawnmower within " + std::to_string(limit) +
-                    " s of sim time");
-      if (k > 0 && k % report_every == 0)
-        progress << "  survey t = " << std::fixed << std::setprecision(0) << survey.time() << " s, wall " << std::setprecision(1)
-                 << std::chrono::duration<double>(Clock::now() - t_start).count() << " s" << std::endl;
-      survey.step();
     }
-    survey_s = survey.time();
-    survey_cameras_s = survey.cameraSeconds();
-    survey_wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
-    for (std::size_t i = 0; i < n; ++i)
-      if (!pattern[i].empty()) {
-        survey_distance[i] = survey.odometryDistance(i);
-        pattern[i].clear();  // it hovers from now on
-        simulator.setSensorsEnabled(i, false);
+    if (!survey_reused) {
+      // The paper's offline drone map: the UAVs fly their patterns once, in a simulator of their
+      // own, before the ground robots start (their cameras and lasers stay off meanwhile). The
+      // experiment's simulator then keeps each UAV hovering at its start with its sensors off.
+      sim::Simulator survey(*world, {simulator.stepSize(), opt.seed});
+      for (std::size_t i = 0; i < n; ++i)
+        if (simulator.robot(i).type != AgentType::Uav) survey.setSensorsEnabled(i, false);
+      survey.onCamera([&](std::size_t i, const sim::CameraFrame& f) { processFrame(survey, i, f); });
+      // bound: twice the pattern's length at the UAV's speed, plus a minute
+      double longest = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        double len = 0;
+        for (std::size_t k = 1; k < pattern[i].size(); ++k) len += distance(pattern[i][k - 1], pattern[i][k]);
+        if (!pattern[i].empty()) len += distance(pattern[i][0], {simulator.robot(i).pose.x, simulator.robot(i).pose.y});
+        longest = std::max(longest, len);
       }
-    progress << "UAV survey done: " << std::fixed << std::setprecision(0) << survey_s << " s of sim time, "
-             << std::setprecision(1) << survey_wall_s << " s wall" << std::endl;
+      const double limit = 2.0 * longest / st.uav_speed + 60.0;
+      const long report_every = std::max(1L, std::lround(60.0 / survey.stepSize()));
+      progress << "UAV survey (the paper's offline drone map): " << std::fixed << std::setprecision(0) << longest
+               << " m of lawnmower at " << std::setprecision(1) << st.uav_speed << " m/s before the ground robots start"
+               << std::endl;
+      for (long k = 0;; ++k) {
+        bool done = true;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (pattern[i].empty()) continue;
+          if (!survey.waypointReached(i)) {
+            done = false;
+          } else if (next_wp[i] < pattern[i].size()) {
+            survey.setWaypoint(i, pattern[i][next_wp[i]].x, pattern[i][next_wp[i]].y, st.uav_speed, !st.uav_hold_heading);
+            ++next_wp[i];
+            done = false;
+          }
+        }
+        if (done) break;
+        if (survey.time() > limit)
+          throw Error(opt.world + ": the UAV survey did not finish its lawnmower within " + std::to_string(limit) +
+                      " s of sim time");
+        if (k > 0 && k % report_every == 0)
+          progress << "  survey t = " << std::fixed << std::setprecision(0) << survey.time() << " s, wall " << std::setprecision(1)
+                   << std::chrono::duration<double>(Clock::now() - t_start).count() << " s" << std::endl;
+        survey.step();
+      }
+      survey_cameras_s = survey.cameraSeconds();
+      survey_result.survey_s = survey.time();
+      survey_result.uavs.clear();
+      for (std::size_t i : flyers) {
+        const auto tg = Clock::now();
+        slam[i]->updateGrid();  // (what the first decision cycle would project)
+        wall_slam += std::chrono::duration<double>(Clock::now() - tg).count();
+        SurveyedUav u;
+        u.name = team[i].name;
+        u.grid = slam[i]->grid();
+        u.pose = slam[i]->basePose();
+        u.state = slam[i]->tracker().state();
+        u.dopt = slam[i]->dOptimality();
+        u.lost_events = slam[i]->tracker().lostEvents();
+        u.loop_closures = slam[i]->tracker().loopClosures();
+        u.keyframes = static_cast<int>(slam[i]->tracker().keyframes().size());
+        u.ate_err = ate_err[i];
+        u.distance_m = survey.odometryDistance(i);
+        survey_result.uavs.push_back(std::move(u));
+      }
+      if (!survey_file.empty()) saveSurvey(survey_file, survey_result);
+    }
+    survey_lock.reset();
+    survey_s = survey_result.survey_s;
+    for (std::size_t u = 0; u < flyers.size(); ++u) {
+      const std::size_t i = flyers[u];
+      surveyed[i] = &survey_result.uavs[u];
+      survey_distance[i] = surveyed[i]->distance_m;
+      pattern[i].clear();  // it hovers from now on
+      simulator.setSensorsEnabled(i, false);
+    }
+    for (std::size_t i : flyers) {
+      slam_views[i].survey = surveyed[i];
+      if (survey_reused) slam_views[i].slam = nullptr;  // (it saw no frame in this run)
+    }
+    survey_wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+    if (survey_reused)
+      progress << "UAV survey (the paper's offline drone map): read from " << survey_file << " (" << std::fixed
+               << std::setprecision(0) << survey_s << " s of sim time)" << std::endl;
+    else
+      progress << "UAV survey done: " << std::fixed << std::setprecision(0) << survey_s << " s of sim time, "
+               << std::setprecision(1) << survey_wall_s << " s wall"
+               << (survey_file.empty() ? std::string() : ", kept in " + survey_file) << std::endl;
   }
 
   const long steps = std::lround(opt.duration / simulator.stepSize());
@@ -431,7 +501,8 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     const double t = simulator.time();
     if (k % decide_every == 0) {
       const auto td = Clock::now();
-      for (auto& s : slam) s->updateGrid();
+      for (std::size_t i = 0; i < n; ++i)
+        if (!surveyed[i]) slam[i]->updateGrid();
       const bool decided = executor.maybeDecide(t, inputs(true));
       if (decided) {
         cov_times.update(t, team_coverage(executor.teamMap()));
@@ -487,7 +558,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
                << std::setprecision(1) << last_cov << " % (ground robots " << last_cov_ground << " %), wall "
                << wall << " s" << std::endl;
       for (std::size_t i = 0; i < n; ++i) {
-        const GridMap& g = slam[i]->grid();
+        const GridMap& g = surveyed[i] ? surveyed[i]->grid : slam[i]->grid();
         progress << "    " << team[i].name << ": map " << std::setprecision(1)
                  << (g.empty() ? 0.0 : (g.size() - g.countUnknown()) * g.cellArea()) << " m2";
         if (!team[i].is_uav) {
@@ -502,12 +573,14 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     if (k == steps) break;
     simulator.step();
   }
-  for (auto& s : slam) s->updateGrid();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!surveyed[i]) slam[i]->updateGrid();
   executor.maybeDecide(simulator.time() + st.executor.decision_period, inputs(true));  // final maps
   Summary sm;
   sm.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   sm.uav_survey_s = survey_s;
   sm.uav_survey_wall_s = survey_wall_s;
+  sm.uav_survey_reused = survey_reused;
   sm.world = world->spec.name;
   sm.method = opt.method;
   sm.seed = opt.seed;
@@ -545,13 +618,21 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
     AgentSummary a;
     a.name = team[i].name;
     a.is_uav = team[i].is_uav;
+    const std::vector<double>& err = surveyed[i] ? surveyed[i]->ate_err : ate_err[i];
     double s2 = 0;
-    for (double e : ate_err[i]) s2 += e * e;
-    a.ate_rmse_m = ate_err[i].empty() ? 0.0 : std::sqrt(s2 / ate_err[i].size());
-    a.dopt_final = slam[i]->dOptimality();
-    a.lost_events = slam[i]->tracker().lostEvents();
-    a.loop_closures = slam[i]->tracker().loopClosures();
-    a.keyframes = static_cast<int>(slam[i]->tracker().keyframes().size());
+    for (double e : err) s2 += e * e;
+    a.ate_rmse_m = err.empty() ? 0.0 : std::sqrt(s2 / err.size());
+    if (const SurveyedUav* u = surveyed[i]) {
+      a.dopt_final = u->dopt;
+      a.lost_events = u->lost_events;
+      a.loop_closures = u->loop_closures;
+      a.keyframes = u->keyframes;
+    } else {
+      a.dopt_final = slam[i]->dOptimality();
+      a.lost_events = slam[i]->tracker().lostEvents();
+      a.loop_closures = slam[i]->tracker().loopClosures();
+      a.keyframes = static_cast<int>(slam[i]->tracker().keyframes().size());
+    }
     a.distance_m = simulator.odometryDistance(i) + survey_distance[i];
     const auto& r = executor.record(i);
     a.relocalizations = r.relocalizations;

@@ -84,6 +84,7 @@ experiment::Summary runExperiment(const ExperimentRequest& rq, std::ostream& pro
   o.images = rq.images;
   o.faults = rq.faults;
   o.on_cycle = rq.on_cycle;
+  o.uav_survey_dir = rq.uav_survey_dir;
   progress << "method " << rq.method << " (" << file << "): ";
   for (std::size_t i = 0; i < loaded.summary.size(); ++i) progress << (i ? ", " : "") << loaded.summary[i];
   progress << std::endl;

@@ -78,6 +78,13 @@ bool ExperimentVisualizer::waitForSubscribers(double timeout_s) const {
   return true;
 }
 
+namespace {
+Pose2D viewPose(const experiment::AgentSlamView& v) {
+  if (v.slam) return v.slam->basePose();
+  return v.survey ? v.survey->pose : Pose2D{};
+}
+}  // namespace
+
 void ExperimentVisualizer::start(const Executor& e, const std::vector<experiment::AgentSlamView>& slam) {
   if (slam.size() != e.team().size())
     throw Error("visualizer: " + std::to_string(slam.size()) + " SLAM views for a team of " +
@@ -106,7 +113,7 @@ void ExperimentVisualizer::onCycle(double t, const Executor& e, const std::vecto
     geometry_msgs::PoseStamped p;
     p.header.frame_id = "map";
     p.header.stamp = ros::Time(t);
-    p.pose = toPose(e.commonPose(i, slam[i].slam->basePose()), agents_[i].height);
+    p.pose = toPose(e.commonPose(i, viewPose(slam[i])), agents_[i].height);
     agents_[i].track.poses.push_back(p);
   }
   if (t > 0.0 && t + 1e-9 >= next_) {
@@ -130,17 +137,19 @@ void ExperimentVisualizer::publish(double t, const Executor& e, const std::vecto
   goals.header.stamp = stamp;
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     Agent& a = agents_[i];
-    const AgentSlam& s = *slam[i].slam;
+    const AgentSlam* s = slam[i].slam;
     const std::string base = a.name + "/base_link";
-    tfs.push_back(toTransform(s.basePose(), 0.0, a.name + "/map", base, stamp));
+    tfs.push_back(toTransform(viewPose(slam[i]), 0.0, a.name + "/map", base, stamp));
 
     a.track.header.stamp = stamp;
     a.trajectory.publish(a.track);
     if (!e.localMap(i).empty()) a.map.publish(toOccupancyGrid(e.localMap(i), "map", stamp));
 
-    const visualization_msgs::MarkerArray g =
-        toPoseGraphMarkers(s.tracker().keyframes(), s.tracker().edges(), a.name + "/map", stamp, a.name);
-    graph.markers.insert(graph.markers.end(), g.markers.begin(), g.markers.end());
+    if (s) {  // (a UAV whose survey was read from a file has no pose graph in this run)
+      const visualization_msgs::MarkerArray g =
+          toPoseGraphMarkers(s->tracker().keyframes(), s->tracker().edges(), a.name + "/map", stamp, a.name);
+      graph.markers.insert(graph.markers.end(), g.markers.begin(), g.markers.end());
+    }
 
     visualization_msgs::Marker arrow;
     arrow.header.frame_id = base;

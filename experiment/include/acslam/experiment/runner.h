@@ -14,6 +14,7 @@
 
 #include "acslam/exploration/executor.h"
 #include "acslam/experiment/settings.h"
+#include "acslam/experiment/uav_survey.h"
 #include "acslam/sim/world.h"
 #include "acslam/slam/agent_slam.h"
 
@@ -24,6 +25,9 @@ namespace experiment {
 struct AgentSlamView {
   const AgentSlam* slam = nullptr;  // its estimate, in its SLAM frame (valid during the call)
   double frame_height = 0.0;        // m: height of its SLAM frame above the floor (a UAV's altitude)
+  // A UAV after its offline survey: its final pose and map. A survey read from
+  // Options::uav_survey_dir has no SLAM object (slam is null then: no pose graph to show).
+  const SurveyedUav* survey = nullptr;
 };
 // Called after every decision cycle with the sim time, the executor and one view per agent (team
 // order), e.g. to publish maps; must only read.
@@ -39,6 +43,9 @@ struct Options {
   std::string faults;       // optional faults file injected into the simulator (see sim::Fault)
   int progress_steps = 10;  // progress lines over the run
   CycleCallback on_cycle;  // optional
+  // Optional: the UAVs' offline survey is read from this folder when a run of the same world,
+  // seed, survey settings and code flew it, else flown and kept there (see uav_survey.h).
+  std::string uav_survey_dir;
 };
 
 struct AgentSummary {
@@ -66,6 +73,7 @@ struct Summary {
   // time (part of wall_s; its SLAM and cameras are in wall_slam_s and wall_cameras_s too); 0 when
   // the UAVs fly during the exploration
   double uav_survey_s = 0, uav_survey_wall_s = 0;
+  bool uav_survey_reused = false;  // read from Options::uav_survey_dir instead of flown
   // explored (known) share of the true free floor: all agents, ground robots only; and the
   // share the all-agent map knows as free
   double coverage_pct = 0, coverage_ground_pct = 0, coverage_free_pct = 0, free_area_m2 = 0;

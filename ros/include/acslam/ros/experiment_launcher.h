@@ -21,6 +21,7 @@ struct ExperimentRequest {
   bool images = true;
   std::string faults;   // optional faults file (sim::loadFaults)
   experiment::CycleCallback on_cycle;  // optional
+  std::string uav_survey_dir;  // optional (experiment::Options::uav_survey_dir)
 };
 
 // The preset file for `method`: an existing path as is, else <package>/config/methods/<method>.yaml.
