@@ -178,6 +178,20 @@ TEST(ExperimentSettings, SlamKnobsReachEveryAgentsSlam) {
             "m.yaml: line 2: experiment.map_rebuild_interval = '-1': out of range [0, 1e+06]");
 }
 
+// A key given twice in a section is an error naming both lines (yaml-cpp keeps both, and the
+// last one used to win without a word).
+TEST(ExperimentSettings, RepeatedKeyIsAnError) {
+  auto error = [](const std::string& yaml) {
+    return errorOf([&] { acslam::experiment::parseSettings(YAML::Load(yaml), "m.yaml"); });
+  };
+  EXPECT_EQ(error("experiment:\n  slam_rate: 3\n  orb_levels: 3\n  slam_rate: 5\n"),
+            "m.yaml: line 4: experiment.slam_rate = '5': given twice (first at line 2)");
+  EXPECT_EQ(error("executor:\n  decision_period: 2\n  decision_period: 2\n"),
+            "m.yaml: line 3: executor.decision_period = '2': given twice (first at line 2)");
+  // the same key in the two sections is two keys
+  EXPECT_EQ(error("executor:\n  max_speed: 0.4\nexperiment:\n  slam_rate: 5\n"), "(no error)");
+}
+
 // Every experiment: key the parser accepts either changes the UAV survey's key (the survey
 // reads it: a shared survey must not be reused across it) or is one the survey does not read.
 // The accepted keys come from the parser's own error, so a new key is checked here too.

@@ -31,6 +31,7 @@ void readSection(const YAML::Node& root, const std::string& file, const std::str
   if (!s) return;
   const int line = s.Mark().line + 1;
   if (!s.IsMap()) throw ConfigError(file, "line " + std::to_string(line) + ": '" + section + "' must be a map");
+  std::map<std::string, int> seen;  // key -> line (yaml-cpp keeps a repeated key: the last would win silently)
   for (const auto& kv : s) {
     if (!kv.first.IsScalar())
       throw ConfigError(file, "line " + std::to_string(kv.first.Mark().line + 1) + ": " + section + ": key " +
@@ -38,6 +39,10 @@ void readSection(const YAML::Node& root, const std::string& file, const std::str
     const std::string key = kv.first.Scalar();
     const auto it = keys.find(key);
     const std::string where = "line " + std::to_string(kv.first.Mark().line + 1) + ": " + section + "." + key;
+    const auto first = seen.emplace(key, kv.first.Mark().line + 1);
+    if (!first.second)
+      throw ConfigError(file, where + " = " + formatNode(kv.second) + ": given twice (first at line " +
+                                  std::to_string(first.first->second) + ")");
     if (it == keys.end()) {
       std::string accepted;
       for (const auto& [k, v] : keys) accepted += (accepted.empty() ? "" : ", ") + k;
