@@ -319,6 +319,35 @@ TEST(ExperimentCli, ShortRunWritesTheSummaryAndBadInputIsRejected) {
   EXPECT_FALSE(fileExists(dir + "/figure2.png"));
 }
 
+namespace {
+
+// A run's summary.json without its wall-clock lines (and the lines with any of `also`).
+std::string summaryWithoutWall(const std::string& run, const std::vector<std::string>& also = {}) {
+  std::istringstream in(readFile(run + "/summary.json"));
+  std::string line, kept;
+  while (std::getline(in, line)) {
+    bool skip = false;
+    for (const char* k : {"\"wall_s\"", "\"rtf\"", "\"decision_cycle_ms", "\"wall_breakdown_s\"", "\"peak_rss_mb\""})
+      skip = skip || has(line, k);
+    for (const std::string& k : also) skip = skip || has(line, k);
+    if (!skip) kept += line + "\n";
+  }
+  return kept;
+}
+
+// A run's timeseries.csv without its wall_s column (the second).
+std::string seriesWithoutWall(const std::string& run) {
+  std::istringstream in(readFile(run + "/timeseries.csv"));
+  std::string line, kept;
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    kept += line.substr(0, a) + line.substr(b) + "\n";
+  }
+  return kept;
+}
+
+}  // namespace
+
 // Same world, method and seed: byte-identical results apart from the wall-clock fields; another
 // seed: different results (so the comparison can tell).
 TEST(ExperimentCli, SameSeedGivesByteIdenticalResults) {
@@ -329,27 +358,8 @@ TEST(ExperimentCli, SameSeedGivesByteIdenticalResults) {
                               " --duration 40 --seed " + std::to_string(seed) + " --out " + dir + "/" + out);
     EXPECT_EQ(r.exit_code, 0) << r.out;
   };
-  // summary.json without its wall-clock lines; timeseries.csv without its wall_s column
-  auto summary = [&](const std::string& out) {
-    std::istringstream in(readFile(dir + "/" + out + "/summary.json"));
-    std::string line, kept;
-    while (std::getline(in, line)) {
-      bool wall = false;
-      for (const char* k : {"\"wall_s\"", "\"rtf\"", "\"decision_cycle_ms", "\"wall_breakdown_s\"", "\"peak_rss_mb\""})
-        wall = wall || has(line, k);
-      if (!wall) kept += line + "\n";
-    }
-    return kept;
-  };
-  auto series = [&](const std::string& out) {
-    std::istringstream in(readFile(dir + "/" + out + "/timeseries.csv"));
-    std::string line, kept;
-    while (std::getline(in, line)) {
-      const auto a = line.find(','), b = line.find(',', a + 1);
-      kept += line.substr(0, a) + line.substr(b) + "\n";
-    }
-    return kept;
-  };
+  auto summary = [&](const std::string& out) { return summaryWithoutWall(dir + "/" + out); };
+  auto series = [&](const std::string& out) { return seriesWithoutWall(dir + "/" + out); };
   for (const auto& [world, method] : std::vector<std::pair<std::string, std::string>>{{"two_rooms", "ours"}, {"house", "mexp"}}) {
     run(world, method, 5, world + "_a");
     run(world, method, 5, world + "_b");
@@ -516,28 +526,9 @@ TEST(ExperimentCli, SharedUavSurveyGivesTheSameRun) {
       if (e.path().extension() == ".bin") f.push_back(e.path().string());
     return f;
   };
-  // summary.json without its wall-clock lines and the reuse flag; timeseries.csv without wall_s
-  auto summary = [&](const std::string& out) {
-    std::istringstream in(readFile(dir + "/" + out + "/summary.json"));
-    std::string line, kept;
-    while (std::getline(in, line)) {
-      bool wall = false;
-      for (const char* k : {"\"wall_s\"", "\"rtf\"", "\"decision_cycle_ms", "\"wall_breakdown_s\"", "\"peak_rss_mb\"",
-                            "\"uav_survey_reused\""})
-        wall = wall || has(line, k);
-      if (!wall) kept += line + "\n";
-    }
-    return kept;
-  };
-  auto series = [&](const std::string& out) {
-    std::istringstream in(readFile(dir + "/" + out + "/timeseries.csv"));
-    std::string line, kept;
-    while (std::getline(in, line)) {
-      const auto a = line.find(','), b = line.find(',', a + 1);
-      kept += line.substr(0, a) + line.substr(b) + "\n";
-    }
-    return kept;
-  };
+  // (the reuse flag differs by design)
+  auto summary = [&](const std::string& out) { return summaryWithoutWall(dir + "/" + out, {"\"uav_survey_reused\""}); };
+  auto series = [&](const std::string& out) { return seriesWithoutWall(dir + "/" + out); };
   auto same = [&](const std::string& a, const std::string& b) {
     EXPECT_EQ(summary(a), summary(b)) << a << " / " << b;
     EXPECT_EQ(series(a), series(b)) << a << " / " << b;
