@@ -571,12 +571,18 @@ TEST(ExperimentCli, SharedUavSurveyGivesTheSameRun) {
   ASSERT_EQ(run(dir + "/speed.yaml", 3, "speed", true).exit_code, 0);
   EXPECT_FALSE(reused("speed"));
   EXPECT_EQ(files().size(), 3u);
-  // a damaged survey file (cut short, or not one at all): exit 1 naming it, earlier runs kept
+  // a damaged survey file (cut short, one byte changed, not one at all): exit 1 naming it,
+  // earlier runs kept
   const std::vector<std::string> all = files();
-  for (int damage = 0; damage < 2; ++damage) {
-    for (const std::string& f : all) {
-      const std::string bytes = readFile(f);
-      writeFile(f, damage == 0 ? bytes.substr(0, bytes.size() / 2) : std::string("not a survey\n"));
+  std::vector<std::string> original;
+  for (const std::string& f : all) original.push_back(readFile(f));
+  for (int damage = 0; damage < 3; ++damage) {
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      std::string bytes = original[k];
+      if (damage == 0) bytes = bytes.substr(0, bytes.size() / 2);
+      if (damage == 1) bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x10);
+      if (damage == 2) bytes = "not a survey\n";
+      writeFile(all[k], bytes);
     }
     r = run("ours", 3, "damaged", true);
     EXPECT_EQ(r.exit_code, 1) << r.out;

@@ -28,7 +28,10 @@ void makeDirectories(const std::string& dir, const std::string& what) {
 }
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  // host and pid: writers on two machines sharing the folder never share a temporary file
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  const std::string tmp = path + ".tmp." + host + "." + std::to_string(getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw Error("cannot write '" + path + "': " + std::strerror(errno));
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();

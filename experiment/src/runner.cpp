@@ -243,6 +243,9 @@ std::vector<AgentSpec> teamOf(const std::vector<sim::RobotSpec>& robots, const s
 }
 
 Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugins, std::ostream& progress) {
+  // the world's files as they are before the world is loaded: a survey is shared only if they
+  // are the same when its key is taken (else the key might name files this run did not load)
+  const std::string world_files = opt.uav_survey_dir.empty() ? std::string() : surveyFilesKey(opt.world);
   auto world = sim::openWorld(opt.world);
   configureCameras(world->spec.robots, st);
   sim::Simulator simulator(*world, {0.01, opt.seed});
@@ -382,9 +385,13 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
       if (!pattern[i].empty()) flyers.push_back(i);
     std::string survey_file;
     std::unique_ptr<SurveyLock> survey_lock;  // held until the survey file is written
-    if (!opt.uav_survey_dir.empty()) {
+    const bool files_unchanged = !opt.uav_survey_dir.empty() && surveyFilesKey(opt.world) == world_files;
+    if (!opt.uav_survey_dir.empty() && !files_unchanged)
+      progress << "UAV survey: " << opt.world << " or its map changed while the run started: the survey is flown, "
+               << "neither read from nor kept in " << opt.uav_survey_dir << std::endl;
+    if (files_unchanged) {
       makeDirectories(opt.uav_survey_dir, "--uav-survey-dir");
-      survey_result.key = surveyKey(world->spec.file, opt.seed, simulator.stepSize(), st);
+      survey_result.key = surveyKey(opt.world, opt.seed, simulator.stepSize(), st);
       survey_file = surveyPath(opt.uav_survey_dir, survey_result.key);
       survey_lock = std::make_unique<SurveyLock>(survey_file);  // a concurrent run flying it: wait for its file
       if (std::ifstream(survey_file).good()) {
@@ -395,7 +402,7 @@ Summary run(const Options& opt, const Settings& st, const ExecutorPlugins& plugi
           survey_result = std::move(cached);
           survey_reused = true;
         } else {
-          progress << "UAV survey: " << survey_file << " holds another survey (a hash collision): flying it again"
+          progress << "UAV survey: " << survey_file << " holds the survey of another key (a hash collision): flying it again"
                    << std::endl;
         }
       }

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -20,7 +21,7 @@ namespace acslam {
 namespace experiment {
 namespace {
 
-constexpr char kMagic[] = "acslam-uav-survey 1\n";
+constexpr char kMagic[] = "acslam-uav-survey 2\n";
 
 uint64_t fnv1a(const std::string& bytes, uint64_t h = 0xcbf29ce484222325ull) {
   for (unsigned char c : bytes) {
@@ -133,6 +134,13 @@ std::string surveySettingsKey(const Settings& s) {
 
 std::string surveyKey(const std::string& world_file, uint64_t seed, double step_s, const Settings& settings) {
   std::ostringstream o;
+  o << surveyFilesKey(world_file) << "seed " << seed << "\nstep " << exact(step_s) << "\n" << surveySettingsKey(settings)
+    << "code " << codeId() << "\n";
+  return o.str();
+}
+
+std::string surveyFilesKey(const std::string& world_file) {
+  std::ostringstream o;
   o << "world " << world_file << " " << contentId(world_file) << "\n";
   // the map a world references (key `map:`, relative to the world file) and its image
   try {
@@ -151,7 +159,6 @@ std::string surveyKey(const std::string& world_file, uint64_t seed, double step_
   } catch (const YAML::Exception&) {
     o << "world yaml unreadable\n";  // (the world loader reports it; the content id above differs anyway)
   }
-  o << "seed " << seed << "\nstep " << exact(step_s) << "\n" << surveySettingsKey(settings) << "code " << codeId() << "\n";
   return o.str();
 }
 
@@ -186,6 +193,7 @@ void saveSurvey(const std::string& path, const UavSurvey& survey) {
     for (double e : u.ate_err) w.put(e);
     w.put(u.distance_m);
   }
+  w.put(fnv1a(w.out));  // the hash of everything before it: a damaged byte is an error, not a result
   w.out += "end\n";
   writeFileAtomic(path, w.out);
 }
@@ -197,6 +205,11 @@ UavSurvey loadSurvey(const std::string& path) {
   Reader r{bytes, path};
   const std::size_t magic = std::strlen(kMagic);
   if (bytes.compare(0, magic, kMagic) != 0) r.fail("no '" + std::string(kMagic, magic - 1) + "' header");
+  const std::size_t tail = sizeof(uint64_t) + 4;  // the payload's hash and "end\n"
+  if (bytes.size() < magic + tail || bytes.compare(bytes.size() - 4, 4, "end\n") != 0) r.fail("no end marker");
+  uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - tail, sizeof stored);
+  if (stored != fnv1a(bytes.substr(0, bytes.size() - tail))) r.fail("its content does not match its checksum");
   r.at = magic;
   UavSurvey s;
   s.key = r.str(1 << 20);
@@ -215,8 +228,10 @@ UavSurvey loadSurvey(const std::string& path) {
     if (w < 0 || h < 0 || (w > 0 && h > (1 << 30) / w)) r.fail("a grid of " + std::to_string(w) + " x " + std::to_string(h));
     const std::size_t cells = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
     if (bytes.size() - r.at < cells) r.fail("truncated in the grid of " + u.name);
+    if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.yaw))
+      r.fail("a non-finite grid origin in the grid of " + u.name);
     if (cells > 0) {
-      if (!(res > 0)) r.fail("grid resolution " + exact(res));
+      if (!(res >= 1e-3 && res <= 100.0)) r.fail("grid resolution " + exact(res));
       u.grid = GridMap(w, h, res, origin);
       std::memcpy(u.grid.data().data(), bytes.data() + r.at, cells);
       for (int8_t c : u.grid.data())
@@ -226,6 +241,7 @@ UavSurvey loadSurvey(const std::string& path) {
     u.pose.x = r.get<double>();
     u.pose.y = r.get<double>();
     u.pose.yaw = r.get<double>();
+    if (!std::isfinite(u.pose.x) || !std::isfinite(u.pose.y) || !std::isfinite(u.pose.yaw)) r.fail("a non-finite pose of " + u.name);
     const auto state = r.get<int32_t>();
     if (state < 0 || state > 2) r.fail("tracking state " + std::to_string(state));
     u.state = static_cast<SlamState>(state);
@@ -240,7 +256,7 @@ UavSurvey loadSurvey(const std::string& path) {
     u.distance_m = r.get<double>();
     s.uavs.push_back(std::move(u));
   }
-  if (bytes.compare(r.at, std::string::npos, "end\n") != 0) r.fail("no end marker after byte " + std::to_string(r.at));
+  if (r.at != bytes.size() - tail) r.fail(std::to_string(bytes.size() - tail - r.at) + " unread bytes before the checksum");
   return s;
 }
 

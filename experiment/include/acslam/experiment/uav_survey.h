@@ -39,6 +39,9 @@ struct UavSurvey {
 // What a survey depends on, as text: the world file and the map files it references (by
 // content hash), the seed, the step, the settings the UAVs' SLAM and flight read, and the code.
 std::string surveyKey(const std::string& world_file, uint64_t seed, double step_s, const Settings& settings);
+// The world file and the map and image it references, by content (part of surveyKey; the
+// runner takes it before loading the world too, and shares no survey when the two differ).
+std::string surveyFilesKey(const std::string& world_file);
 // The survey-relevant part of the settings (for surveyKey and its test).
 std::string surveySettingsKey(const Settings& settings);
 // <dir>/uav_survey_<16 hex digits of the key's hash>.bin
