@@ -423,6 +423,7 @@ TEST(OctoMapper, SameTreeAsOctomapInsertPointCloud) {
   }
   OctoMapperParams params;
   params.max_range = 4.0;
+  params.band_only = false;  // every voxel, as octomap stores them (the band's: the test below)
   octomap::OcTree ref(params.resolution);
   OctoMapper incremental(params), batch(params);
   for (std::size_t s = 0; s < scans.size(); ++s) {
@@ -461,6 +462,71 @@ TEST(OctoMapper, SameTreeAsOctomapInsertPointCloud) {
       ASSERT_NE(n, nullptr) << it.getCoordinate() << " depth " << it.getDepth();
       EXPECT_EQ(n->getLogOdds(), it->getLogOdds()) << it.getCoordinate() << " depth " << it.getDepth();
     }
+  }
+}
+
+// band_only keeps only the band's voxels; the grid must be the whole tree's at every update
+// (values, and the geometry the grid grows to, also where only voxels above or below the band
+// reach beyond it), incremental, in a batch on a non-empty tree, and in a rebuild.
+TEST(OctoMapper, BandOnlyTreeGivesTheWholeTreesGrid) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  OctoMapperParams ground, uav, odd;
+  uav.z_min = 0.6;
+  uav.z_max = 100.0;
+  odd.z_min = 0.13;
+  odd.z_max = 0.71;
+  for (OctoMapperParams params : {ground, uav, odd}) {
+    params.max_range = 4.0;
+    params.grow_margin = 1.0;
+    OctoMapperParams whole_params = params;
+    whole_params.band_only = false;
+    OctoMapper band(params), whole(whole_params);
+    auto scan = [&](const Eigen::Vector3d& origin, double reach, bool lazy) {
+      std::vector<Eigen::Vector3d> pts;
+      for (int i = 0; i < 300; ++i) {
+        const double a = 0.6 * u(rng), d = 0.5 + reach * (0.5 + 0.5 * u(rng));
+        // heights from below the floor to well above every band (rays up and down)
+        pts.emplace_back(origin.x() + d * std::cos(a), origin.y() + d * std::sin(a), 1.5 + 1.8 * u(rng));
+      }
+      band.insert(pts, origin, lazy);
+      whole.insert(pts, origin, lazy);
+    };
+    std::size_t updates = 0;
+    auto compare = [&](const std::string& when) {
+      band.updateGrid();
+      whole.updateGrid();
+      const GridMap &a = band.grid(), &b = whole.grid();
+      ASSERT_FALSE(b.empty()) << when;
+      EXPECT_EQ(a.width(), b.width()) << when;
+      EXPECT_EQ(a.height(), b.height()) << when;
+      EXPECT_EQ(a.origin().x, b.origin().x) << when;
+      EXPECT_EQ(a.origin().y, b.origin().y) << when;
+      EXPECT_TRUE(a.data() == b.data()) << when;
+      ++updates;
+    };
+    const std::vector<Eigen::Vector3d> origins = {{0.0, 0.0, 0.3}, {1.5, 0.5, 0.3}, {0.5, -1.0, 1.5}};
+    for (int round = 0; round < 3; ++round)
+      for (const auto& o : origins) {
+        scan(o, 3.0, false);
+        compare("incremental, round " + std::to_string(round));
+      }
+    // far away, long rays that leave the band soon: only voxels outside it reach past the grid
+    scan({12.0, 12.0, 0.3}, 6.0, false);
+    compare("far scan");
+    for (const auto& o : origins) scan(o + Eigen::Vector3d(0.2, 0.1, 0.0), 3.0, true);
+    band.finishBatch();
+    whole.finishBatch();
+    compare("batch on a non-empty tree");
+    band.clear();
+    whole.clear();
+    for (const auto& o : origins) scan(o, 3.0, true);
+    scan({-9.0, 4.0, 0.3}, 6.0, true);
+    band.finishBatch();
+    whole.finishBatch();
+    compare("rebuild");
+    EXPECT_LT(band.leafCount(), whole.leafCount()) << "the band-only tree holds fewer voxels";
+    std::printf("band %g - %g: %zu leaves, whole tree %zu\n", params.z_min, params.z_max, band.leafCount(), whole.leafCount());
   }
 }
 

@@ -1,6 +1,7 @@
 #include "acslam/mapping/octo_mapper.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -261,10 +262,44 @@ struct OctoMapper::Scratch {
   std::size_t batch_hint = 0;  // updates of the last batch: the next (a rebuild again) is as large or larger
   std::vector<SortedVoxel> sorted, sort_tmp;
   std::vector<uint32_t> column_tmp;
+  // band_only: the columns (kx << 16 | ky) touched by a voxel outside the band since clear(),
+  // a bit each, in tiles of 256 x 256 columns allocated as the map reaches them
+  using ColumnTile = std::array<uint64_t, 1024>;
+  std::vector<std::unique_ptr<ColumnTile>> column_tiles;
+  std::vector<uint32_t> scan_columns;   // the scan's newly touched columns
+  std::vector<uint32_t> batch_columns;  // a batch's, reported by finishBatch
 };
 
+namespace {
+// The key of height z as octomap's coordToKey computes it, kept within [-1, 65536].
+long heightKey(double z, double resolution) {
+  const double k = std::floor(z / resolution) + 32768.0;
+  return static_cast<long>(std::min(std::max(k, -1.0), 65536.0));
+}
+}  // namespace
+
 OctoMapper::OctoMapper(const OctoMapperParams& params)
-    : params_(params), tree_(std::make_unique<Tree>(params.resolution)), scratch_(std::make_unique<Scratch>()) {}
+    : params_(params), tree_(std::make_unique<Tree>(params.resolution)), scratch_(std::make_unique<Scratch>()) {
+  // the band's voxel heights (bandKeys) with one voxel of margin each way
+  if (params.band_only && params.z_min <= params.z_max) {
+    band_lo_ = static_cast<uint16_t>(std::max(0L, heightKey(params.z_min, params.resolution) - 1));
+    band_hi_ = static_cast<uint16_t>(std::min(65535L, heightKey(params.z_max, params.resolution) + 1));
+    scratch_->column_tiles.resize(std::size_t{1} << 16);
+  }
+}
+
+inline bool OctoMapper::inBand(const octomap::OcTreeKey& k) const { return k[2] >= band_lo_ && k[2] <= band_hi_; }
+
+inline void OctoMapper::touchColumn(uint16_t kx, uint16_t ky) {
+  std::unique_ptr<Scratch::ColumnTile>& tile = scratch_->column_tiles[static_cast<std::size_t>(kx >> 8) << 8 | static_cast<std::size_t>(ky >> 8)];
+  if (!tile) tile = std::make_unique<Scratch::ColumnTile>(Scratch::ColumnTile{});
+  const unsigned bit = (kx & 255u) << 8 | (ky & 255u);
+  uint64_t& word = (*tile)[bit >> 6];
+  const uint64_t mask = uint64_t{1} << (bit & 63);
+  if (word & mask) return;
+  word |= mask;
+  scratch_->scan_columns.push_back(uint32_t{kx} << 16 | ky);
+}
 
 OctoMapper::~OctoMapper() = default;
 
@@ -273,6 +308,7 @@ const octomap::OcTree& OctoMapper::tree() const { return *tree_; }
 void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin_d) {
   Scratch& s = *scratch_;
   s.scan.clear();
+  s.scan_columns.clear();
   s.free.clear();
   s.occupied.clear();
   s.discrete.clear();
@@ -297,6 +333,10 @@ void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const
   for (const octomap::point3d& p : s.discrete) {
     octomap::OcTreeKey key;
     if (inRange(p) && tree_->coordToKeyChecked(p, key)) {
+      if (!inBand(key)) {
+        touchColumn(key[0], key[1]);
+        continue;
+      }
       uint8_t& flags = s.scan.findOrInsert(pack(key), &inserted);
       if (!(flags & Scratch::kUpdated)) {
         flags |= Scratch::kUpdated;
@@ -304,7 +344,14 @@ void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const
       }
     }
   }
+  uint64_t last_column = ~uint64_t{0};  // (consecutive voxels of a ray often share the column)
   auto freeVoxel = [&](const octomap::OcTreeKey& key) {
+    if (!inBand(key)) {
+      const uint64_t column = uint64_t{key[0]} << 16 | key[1];
+      if (column != last_column) touchColumn(key[0], key[1]);
+      last_column = column;
+      return;
+    }
     uint8_t& flags = s.scan.findOrInsert(pack(key), &inserted);
     if (flags & Scratch::kUpdated) return;
     flags |= Scratch::kUpdated;
@@ -332,6 +379,8 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
   computeUpdate(points, origin);
   Scratch& s = *scratch_;
   if (!lazy) {
+    // the columns of the voxels outside the band, reported now as their creation would be
+    changed_columns_.insert(changed_columns_.end(), s.scan_columns.begin(), s.scan_columns.end());
     s.sorted.clear();
     const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
     for (const auto& k : s.free) s.sorted.push_back(sortedVoxel(k, miss));
@@ -340,6 +389,7 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
     tree_->write(s.sorted, /*updates=*/true, &changed_columns_);
     return;
   }
+  s.batch_columns.insert(s.batch_columns.end(), s.scan_columns.begin(), s.scan_columns.end());
   // the voxel's updates are applied in finishBatch, in this order (a voxel gets at most one
   // update per scan, so the order of voxels within a scan does not matter)
   if (s.batch.empty()) s.batch.reserve(s.batch_hint + s.batch_hint / 4);  // a rebuild's map has grown since
@@ -349,6 +399,8 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
 
 void OctoMapper::finishBatch() {
   Scratch& s = *scratch_;
+  changed_columns_.insert(changed_columns_.end(), s.batch_columns.begin(), s.batch_columns.end());
+  s.batch_columns.clear();
   if (s.batch.empty()) return;
   radixSort48(&s.batch, &s.batch_tmp, [](uint64_t u) { return u & kMorton48; });
   // OccupancyOcTreeBase::updateNodeLogOdds on a copy of each voxel, its updates in the order
@@ -556,6 +608,10 @@ std::size_t OctoMapper::leafCount() const { return tree_->getNumLeafNodes(); }
 void OctoMapper::clear() {
   max_z_ = -1e300;
   scratch_->batch.clear();  // its capacity stays: a rebuild follows
+  scratch_->batch_columns.clear();
+  scratch_->scan_columns.clear();
+  for (auto& tile : scratch_->column_tiles)
+    if (tile) tile->fill(0);
   changed_columns_.clear();
   tree_->clear();
   grid_ = GridMap();

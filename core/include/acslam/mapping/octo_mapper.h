@@ -14,6 +14,13 @@
 // of one descent per voxel; a batch (a rebuild) appends its updates to one array, sorts it
 // once by voxel (stable, so each voxel's updates keep their order) and writes each voxel to the
 // tree once, instead of once per scan.
+// With band_only (the default) the tree keeps only the voxels at the band's heights (one voxel
+// of margin each way), the only ones the projection reads: the rays are cast whole, as before,
+// but their voxels above or below the band are not stored. Every voxel has its own updates, so
+// the band's voxels, and with them the grid, are those of the whole tree; a test checks it. The
+// grid also grows as it would with the whole tree: the columns of the dropped voxels are
+// reported the first time (since clear()) any of them is touched, as octomap reports the
+// creation of their nodes.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +33,7 @@
 
 namespace octomap {
 class OcTree;
+class OcTreeKey;
 }
 
 namespace acslam {
@@ -36,6 +44,9 @@ struct OctoMapperParams {
   double z_max = 0.5;
   double max_range = 5.0;    // m, longer rays are truncated (free space only)
   double grow_margin = 2.0;  // m added around the map when the grid grows
+  // Store only the band's voxels (the grid is the same; the tree of a ground robot about a third
+  // the size). false: every voxel the rays pass, as octomap's insertPointCloud stores them.
+  bool band_only = true;
 };
 
 class OctoMapper {
@@ -67,6 +78,9 @@ class OctoMapper {
   // scratch_->free / scratch_->occupied, disjoint, each voxel once.
   void computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin);
   void ensureCovers(double x, double y);
+  bool inBand(const octomap::OcTreeKey& k) const;
+  // A voxel outside the band: its column is reported unless one was reported since clear().
+  void touchColumn(uint16_t kx, uint16_t ky);
   // Highest voxel centre height the band projection looks at.
   double zTop() const;
   int8_t columnValue(double x, double y, double z_top) const;
@@ -82,6 +96,7 @@ class OctoMapper {
   std::unique_ptr<Scratch> scratch_;
   GridMap grid_;
   double max_z_ = -1e300;
+  uint16_t band_lo_ = 0, band_hi_ = 0xffff;  // the voxel heights (keys) stored
   // Columns (kx << 16 | ky) of the voxels created or changing occupancy since the last
   // updateGrid (octomap's change detection, kept here: the tree is written in sorted batches).
   std::vector<uint32_t> changed_columns_;
