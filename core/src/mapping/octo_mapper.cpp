@@ -100,16 +100,29 @@ bool rayKeys(const octomap::OcTree& t, const octomap::point3d& origin, const oct
       t_delta[i] = std::numeric_limits<double>::max();
     }
   }
+  // the walk in locals, not indexed arrays (a step's store and the next comparison's load of
+  // t_max went through memory): the same comparisons, sums and wrap-around of the keys
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
+  const octomap::key_type sx = static_cast<octomap::key_type>(step[0]), sy = static_cast<octomap::key_type>(step[1]),
+                          sz = static_cast<octomap::key_type>(step[2]);
+  octomap::key_type kx = current[0], ky = current[1], kz = current[2];
+  const octomap::key_type ex = key_end[0], ey = key_end[1], ez = key_end[2];
   while (true) {
-    unsigned dim;
-    if (t_max[0] < t_max[1]) dim = t_max[0] < t_max[2] ? 0 : 2;
-    else dim = t_max[1] < t_max[2] ? 1 : 2;
-    current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
-    t_max[dim] += t_delta[dim];
-    if (current == key_end) break;
+    if (tx < ty && tx < tz) {
+      kx = static_cast<octomap::key_type>(kx + sx);
+      tx += dx;
+    } else if (!(tx < ty) && ty < tz) {
+      ky = static_cast<octomap::key_type>(ky + sy);
+      ty += dy;
+    } else {
+      kz = static_cast<octomap::key_type>(kz + sz);
+      tz += dz;
+    }
+    if (kx == ex && ky == ey && kz == ez) break;
     // past the ray's length without meeting the end's voxel (rounding): stop, as octomap does
-    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) break;
-    visit(current);
+    if (std::min(std::min(tx, ty), tz) > length) break;
+    visit(octomap::OcTreeKey(kx, ky, kz));
   }
   return true;
 }
