@@ -13,6 +13,11 @@
 
 namespace acslam {
 
+std::string dirOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
 void makeDirectories(const std::string& dir, const std::string& what) {
   std::string cur;
   std::stringstream ss(dir);

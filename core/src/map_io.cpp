@@ -9,14 +9,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include "acslam/errors.h"
+#include "acslam/fs_utils.h"
 
 namespace acslam {
 namespace {
-
-std::string dirOf(const std::string& path) {
-  const auto pos = path.find_last_of('/');
-  return pos == std::string::npos ? std::string(".") : path.substr(0, pos);
-}
 
 std::string resolve(const std::string& base_dir, const std::string& p) {
   if (!p.empty() && p[0] == '/') return p;

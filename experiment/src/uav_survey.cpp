@@ -45,11 +45,6 @@ std::string contentId(const std::string& path) {
   return std::to_string(bytes.size()) + " " + hex64(fnv1a(bytes));
 }
 
-std::string dirOf(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-}
-
 // The running code: every file mapped into the process (the executable, acslam's libraries and
 // plugins, OpenCV, OctoMap, ...) by path, size and modification time; a rebuild or an upgrade
 // changes it.

@@ -7,6 +7,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "acslam/fs_utils.h"
+
 namespace acslam {
 namespace sim {
 
@@ -20,11 +22,6 @@ bool Box::containsXY(double x, double y, double margin) const {
 }
 
 namespace {
-
-std::string dirOf(const std::string& path) {
-  const auto pos = path.find_last_of('/');
-  return pos == std::string::npos ? std::string(".") : path.substr(0, pos);
-}
 
 std::string show(const YAML::Node& n) {
   if (!n || n.IsNull()) return "(empty)";

@@ -5,6 +5,9 @@
 
 namespace acslam {
 
+// The directory part of `path`: what precedes its last '/', or "." when it has none.
+std::string dirOf(const std::string& path);
+
 // mkdir -p; throws acslam::Error naming `what` (e.g. "--out") and the directory when a level
 // cannot be created or the result is not writable.
 void makeDirectories(const std::string& dir, const std::string& what = "--out");
