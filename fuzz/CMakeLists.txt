@@ -32,6 +32,7 @@ include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${YAML_C
 # the method presets' executor/experiment sections.
 add_library(acslam_fuzz_code STATIC
   ${ACSLAM_ROOT}/core/src/config.cpp
+  ${ACSLAM_ROOT}/core/src/fs_utils.cpp
   ${ACSLAM_ROOT}/core/src/grid_map.cpp
   ${ACSLAM_ROOT}/core/src/map_io.cpp
   ${ACSLAM_ROOT}/core/src/parameters.cpp
