@@ -471,49 +471,74 @@ TEST(OctoMapper, SameTreeAsOctomapInsertPointCloud) {
 TEST(OctoMapper, BandOnlyTreeGivesTheWholeTreesGrid) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  OctoMapperParams ground, uav, odd;
-  uav.z_min = 0.6;
-  uav.z_max = 100.0;
-  odd.z_min = 0.13;
-  odd.z_max = 0.71;
-  for (OctoMapperParams params : {ground, uav, odd}) {
+  struct Case {
+    OctoMapperParams params;
+    double dz;  // heights of the scene and the origins shifted by this
+  };
+  Case ground{}, uav{}, odd{}, uav_frame{};
+  uav.params.z_min = 0.6;
+  uav.params.z_max = 100.0;
+  odd.params.z_min = 0.13;
+  odd.params.z_max = 0.71;
+  // the experiment's UAV: its SLAM frame at 5 m of altitude, 0.1 m voxels, band from 1 m up
+  uav_frame.params.resolution = 0.1;
+  uav_frame.params.z_min = 1.0 - 5.0;
+  uav_frame.params.z_max = 100.0 - 5.0;
+  uav_frame.dz = -5.0;
+  for (Case c : {ground, uav, odd, uav_frame}) {
+    OctoMapperParams params = c.params;
     params.max_range = 4.0;
     params.grow_margin = 1.0;
     OctoMapperParams whole_params = params;
     whole_params.band_only = false;
     OctoMapper band(params), whole(whole_params);
-    auto scan = [&](const Eigen::Vector3d& origin, double reach, bool lazy) {
+    auto points = [&](const Eigen::Vector3d& origin, double reach) {
       std::vector<Eigen::Vector3d> pts;
       for (int i = 0; i < 300; ++i) {
         const double a = 0.6 * u(rng), d = 0.5 + reach * (0.5 + 0.5 * u(rng));
         // heights from below the floor to well above every band (rays up and down)
-        pts.emplace_back(origin.x() + d * std::cos(a), origin.y() + d * std::sin(a), 1.5 + 1.8 * u(rng));
+        pts.emplace_back(origin.x() + d * std::cos(a), origin.y() + d * std::sin(a), c.dz + 1.5 + 1.8 * u(rng));
       }
+      return pts;
+    };
+    auto scan = [&](const Eigen::Vector3d& origin, double reach, bool lazy) {
+      const std::vector<Eigen::Vector3d> pts = points(origin, reach);
       band.insert(pts, origin, lazy);
       whole.insert(pts, origin, lazy);
     };
-    std::size_t updates = 0;
+    const std::string name = "band " + std::to_string(params.z_min) + " - " + std::to_string(params.z_max) + ": ";
     auto compare = [&](const std::string& when) {
       band.updateGrid();
       whole.updateGrid();
       const GridMap &a = band.grid(), &b = whole.grid();
-      ASSERT_FALSE(b.empty()) << when;
-      EXPECT_EQ(a.width(), b.width()) << when;
-      EXPECT_EQ(a.height(), b.height()) << when;
-      EXPECT_EQ(a.origin().x, b.origin().x) << when;
-      EXPECT_EQ(a.origin().y, b.origin().y) << when;
-      EXPECT_TRUE(a.data() == b.data()) << when;
-      ++updates;
+      ASSERT_FALSE(b.empty()) << name << when;
+      EXPECT_EQ(a.width(), b.width()) << name << when;
+      EXPECT_EQ(a.height(), b.height()) << name << when;
+      EXPECT_EQ(a.origin().x, b.origin().x) << name << when;
+      EXPECT_EQ(a.origin().y, b.origin().y) << name << when;
+      EXPECT_TRUE(a.data() == b.data()) << name << when;
     };
-    const std::vector<Eigen::Vector3d> origins = {{0.0, 0.0, 0.3}, {1.5, 0.5, 0.3}, {0.5, -1.0, 1.5}};
+    const std::vector<Eigen::Vector3d> origins = {{0.0, 0.0, 0.3 + c.dz}, {1.5, 0.5, 0.3 + c.dz}, {0.5, -1.0, 1.5 + c.dz}};
     for (int round = 0; round < 3; ++round)
       for (const auto& o : origins) {
         scan(o, 3.0, false);
         compare("incremental, round " + std::to_string(round));
       }
     // far away, long rays that leave the band soon: only voxels outside it reach past the grid
-    scan({12.0, 12.0, 0.3}, 6.0, false);
+    scan({12.0, 12.0, 0.3 + c.dz}, 6.0, false);
     compare("far scan");
+    // a direct scan through the columns of an open batch, far away again: it creates those
+    // voxels (the batch writes only when finished) and so reports their columns itself
+    const Eigen::Vector3d far(-14.0, 10.0, 0.3 + c.dz);
+    const std::vector<Eigen::Vector3d> pts = points(far, 6.0);
+    for (const bool lazy : {true, false}) {
+      band.insert(pts, far, lazy);
+      whole.insert(pts, far, lazy);
+    }
+    compare("a direct scan while a batch is open");
+    band.finishBatch();
+    whole.finishBatch();
+    compare("that batch finished");
     for (const auto& o : origins) scan(o + Eigen::Vector3d(0.2, 0.1, 0.0), 3.0, true);
     band.finishBatch();
     whole.finishBatch();
@@ -521,12 +546,12 @@ TEST(OctoMapper, BandOnlyTreeGivesTheWholeTreesGrid) {
     band.clear();
     whole.clear();
     for (const auto& o : origins) scan(o, 3.0, true);
-    scan({-9.0, 4.0, 0.3}, 6.0, true);
+    scan({-9.0, 4.0, 0.3 + c.dz}, 6.0, true);
     band.finishBatch();
     whole.finishBatch();
     compare("rebuild");
-    EXPECT_LT(band.leafCount(), whole.leafCount()) << "the band-only tree holds fewer voxels";
-    std::printf("band %g - %g: %zu leaves, whole tree %zu\n", params.z_min, params.z_max, band.leafCount(), whole.leafCount());
+    EXPECT_LT(band.leafCount(), whole.leafCount()) << name << "the band-only tree holds fewer voxels";
+    std::printf("%s%zu leaves, whole tree %zu\n", name.c_str(), band.leafCount(), whole.leafCount());
   }
 }
 
@@ -552,7 +577,14 @@ TEST(OctoMapper, LeafWalkProjectionEqualsPerColumnLookups) {
   uav.z_max = 100.0;
   odd.z_min = 0.13;
   odd.z_max = 0.71;
-  for (const OctoMapperParams& params : {ground, uav, odd}) {
+  // band-only trees (the default) and whole ones, whose pruned nodes also span the band's ends
+  std::vector<OctoMapperParams> cases;
+  for (const OctoMapperParams& p : {ground, uav, odd})
+    for (const bool band_only : {true, false}) {
+      cases.push_back(p);
+      cases.back().band_only = band_only;
+    }
+  for (const OctoMapperParams& params : cases) {
     OctoMapper m(params);
     auto compare = [&](const char* when) {
       const GridMap walk = m.reprojected(false), lookups = m.reprojected(true);

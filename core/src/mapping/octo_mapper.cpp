@@ -275,12 +275,16 @@ struct OctoMapper::Scratch {
   std::size_t batch_hint = 0;  // updates of the last batch: the next (a rebuild again) is as large or larger
   std::vector<SortedVoxel> sorted, sort_tmp;
   std::vector<uint32_t> column_tmp;
-  // band_only: the columns (kx << 16 | ky) touched by a voxel outside the band since clear(),
-  // a bit each, in tiles of 256 x 256 columns allocated as the map reaches them
+  // band_only: columns (kx << 16 | ky) touched by a voxel outside the band, a bit each, in tiles
+  // of 256 x 256 columns allocated as the map reaches them. `reported`: since clear(), by a
+  // direct insert or a finished batch; `batch`: by the open batch, whose columns are reported by
+  // finishBatch (as its voxels are created only then: a direct insert meanwhile reports its own).
   using ColumnTile = std::array<uint64_t, 1024>;
-  std::vector<std::unique_ptr<ColumnTile>> column_tiles;
+  using ColumnBits = std::vector<std::unique_ptr<ColumnTile>>;
+  ColumnBits reported, batch_bits;
+  ColumnBits* touching = &reported;     // the set the current scan marks
   std::vector<uint32_t> scan_columns;   // the scan's newly touched columns
-  std::vector<uint32_t> batch_columns;  // a batch's, reported by finishBatch
+  std::vector<uint32_t> batch_columns;  // the open batch's
 };
 
 namespace {
@@ -297,31 +301,42 @@ OctoMapper::OctoMapper(const OctoMapperParams& params)
   if (params.band_only && params.z_min <= params.z_max) {
     band_lo_ = static_cast<uint16_t>(std::max(0L, heightKey(params.z_min, params.resolution) - 1));
     band_hi_ = static_cast<uint16_t>(std::min(65535L, heightKey(params.z_max, params.resolution) + 1));
-    scratch_->column_tiles.resize(std::size_t{1} << 16);
+    scratch_->reported.resize(std::size_t{1} << 16);
+    scratch_->batch_bits.resize(std::size_t{1} << 16);
   }
 }
 
 inline bool OctoMapper::inBand(const octomap::OcTreeKey& k) const { return k[2] >= band_lo_ && k[2] <= band_hi_; }
 
-inline void OctoMapper::touchColumn(uint16_t kx, uint16_t ky) {
-  std::unique_ptr<Scratch::ColumnTile>& tile = scratch_->column_tiles[static_cast<std::size_t>(kx >> 8) << 8 | static_cast<std::size_t>(ky >> 8)];
-  if (!tile) tile = std::make_unique<Scratch::ColumnTile>(Scratch::ColumnTile{});
-  const unsigned bit = (kx & 255u) << 8 | (ky & 255u);
+namespace {
+// Sets the column's bit; false if it was set already.
+bool setColumnBit(std::vector<std::unique_ptr<std::array<uint64_t, 1024>>>& bits, uint32_t column, bool value = true) {
+  auto& tile = bits[static_cast<std::size_t>(column >> 24) << 8 | static_cast<std::size_t>((column >> 8) & 255u)];
+  if (!tile) tile = std::make_unique<std::array<uint64_t, 1024>>(std::array<uint64_t, 1024>{});
+  const unsigned bit = ((column >> 16) & 255u) << 8 | (column & 255u);
   uint64_t& word = (*tile)[bit >> 6];
   const uint64_t mask = uint64_t{1} << (bit & 63);
-  if (word & mask) return;
-  word |= mask;
-  scratch_->scan_columns.push_back(uint32_t{kx} << 16 | ky);
+  const bool was = (word & mask) != 0;
+  if (value) word |= mask;
+  else word &= ~mask;
+  return !was;
+}
+}  // namespace
+
+inline void OctoMapper::touchColumn(uint16_t kx, uint16_t ky) {
+  const uint32_t column = uint32_t{kx} << 16 | ky;
+  if (setColumnBit(*scratch_->touching, column)) scratch_->scan_columns.push_back(column);
 }
 
 OctoMapper::~OctoMapper() = default;
 
 const octomap::OcTree& OctoMapper::tree() const { return *tree_; }
 
-void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin_d) {
+void OctoMapper::computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin_d, bool lazy) {
   Scratch& s = *scratch_;
   s.scan.clear();
   s.scan_columns.clear();
+  s.touching = lazy ? &s.batch_bits : &s.reported;
   s.free.clear();
   s.occupied.clear();
   s.discrete.clear();
@@ -389,7 +404,7 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
     }
   if (!any) return;
   max_z_ = std::max(max_z_, origin.z());
-  computeUpdate(points, origin);
+  computeUpdate(points, origin, lazy);
   Scratch& s = *scratch_;
   if (!lazy) {
     // the columns of the voxels outside the band, reported now as their creation would be
@@ -412,7 +427,11 @@ void OctoMapper::insert(const std::vector<Eigen::Vector3d>& points, const Eigen:
 
 void OctoMapper::finishBatch() {
   Scratch& s = *scratch_;
-  changed_columns_.insert(changed_columns_.end(), s.batch_columns.begin(), s.batch_columns.end());
+  // the batch's columns, unless reported since clear() (then in the grid already, or pending)
+  for (const uint32_t c : s.batch_columns) {
+    setColumnBit(s.batch_bits, c, false);
+    if (setColumnBit(s.reported, c)) changed_columns_.push_back(c);
+  }
   s.batch_columns.clear();
   if (s.batch.empty()) return;
   radixSort48(&s.batch, &s.batch_tmp, [](uint64_t u) { return u & kMorton48; });
@@ -623,8 +642,9 @@ void OctoMapper::clear() {
   scratch_->batch.clear();  // its capacity stays: a rebuild follows
   scratch_->batch_columns.clear();
   scratch_->scan_columns.clear();
-  for (auto& tile : scratch_->column_tiles)
-    if (tile) tile->fill(0);
+  for (auto* bits : {&scratch_->reported, &scratch_->batch_bits})
+    for (auto& tile : *bits)
+      if (tile) tile->fill(0);
   changed_columns_.clear();
   tree_->clear();
   grid_ = GridMap();

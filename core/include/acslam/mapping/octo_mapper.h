@@ -76,7 +76,7 @@ class OctoMapper {
   struct Scratch;
   // The voxels one scan updates, as octomap's computeDiscreteUpdate finds them: into
   // scratch_->free / scratch_->occupied, disjoint, each voxel once.
-  void computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin);
+  void computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin, bool lazy);
   void ensureCovers(double x, double y);
   bool inBand(const octomap::OcTreeKey& k) const;
   // A voxel outside the band: its column is reported unless one was reported since clear().
@@ -98,7 +98,8 @@ class OctoMapper {
   double max_z_ = -1e300;
   uint16_t band_lo_ = 0, band_hi_ = 0xffff;  // the voxel heights (keys) stored
   // Columns (kx << 16 | ky) of the voxels created or changing occupancy since the last
-  // updateGrid (octomap's change detection, kept here: the tree is written in sorted batches).
+  // updateGrid (octomap's change detection, kept here: the tree is written in sorted batches),
+  // and with band_only the columns first touched by voxels outside the band (touchColumn).
   std::vector<uint32_t> changed_columns_;
 };
 
