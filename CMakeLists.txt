@@ -198,6 +198,15 @@ install(TARGETS acslam_cli acslam_sim_cli acslam_experiment_cli experiment front
 install(DIRECTORY core/include/ plugins/include/ ros/include/ sim_ode/include/ experiment/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY plugin_descriptions launch config maps worlds DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
+# The fuzz build's source list linked alone (fuzz/sources.cmake): a source missing there fails
+# this build, not only CI's fuzz build.
+include(fuzz/sources.cmake)
+add_executable(fuzz_sources_link_check fuzz/link_check.cpp ${ACSLAM_FUZZ_SOURCES})
+target_include_directories(fuzz_sources_link_check PRIVATE fuzz)
+get_filename_component(ACSLAM_LINK_CHECK_ROOT ${PROJECT_SOURCE_DIR} REALPATH)
+target_compile_definitions(fuzz_sources_link_check PRIVATE ACSLAM_SOURCE_DIR="${ACSLAM_LINK_CHECK_ROOT}")
+target_link_libraries(fuzz_sources_link_check ${OpenCV_LIBS} yaml-cpp ${TINYXML2_LIBRARIES})
+
 # --- tests -----------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

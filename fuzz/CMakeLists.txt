@@ -30,16 +30,10 @@ include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${YAML_C
 
 # The code under test: world files (and their rasterisation), maps, plugin configurations,
 # the method presets' executor/experiment sections.
-add_library(acslam_fuzz_code STATIC
-  ${ACSLAM_ROOT}/core/src/config.cpp
-  ${ACSLAM_ROOT}/core/src/fs_utils.cpp
-  ${ACSLAM_ROOT}/core/src/grid_map.cpp
-  ${ACSLAM_ROOT}/core/src/map_io.cpp
-  ${ACSLAM_ROOT}/core/src/parameters.cpp
-  ${ACSLAM_ROOT}/core/src/plugin_catalog.cpp
-  ${ACSLAM_ROOT}/sim_ode/src/world.cpp
-  ${ACSLAM_ROOT}/sim_ode/src/geometry.cpp
-  ${ACSLAM_ROOT}/experiment/src/settings.cpp)
+# (the list is shared with the main build's link check: fuzz/sources.cmake)
+include(${ACSLAM_ROOT}/fuzz/sources.cmake)
+list(TRANSFORM ACSLAM_FUZZ_SOURCES PREPEND ${ACSLAM_ROOT}/)
+add_library(acslam_fuzz_code STATIC ${ACSLAM_FUZZ_SOURCES})
 target_compile_options(acslam_fuzz_code PRIVATE -fsanitize=fuzzer-no-link,${SANITIZERS})
 target_link_libraries(acslam_fuzz_code PUBLIC opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp
                       ${TINYXML2_LIBRARIES})
