@@ -287,20 +287,16 @@ struct OctoMapper::Scratch {
   std::vector<uint32_t> batch_columns;  // the open batch's
 };
 
-namespace {
-// The key of height z as octomap's coordToKey computes it, kept within [-1, 65536].
-long heightKey(double z, double resolution) {
-  const double k = std::floor(z / resolution) + 32768.0;
-  return static_cast<long>(std::min(std::max(k, -1.0), 65536.0));
-}
-}  // namespace
-
 OctoMapper::OctoMapper(const OctoMapperParams& params)
     : params_(params), tree_(std::make_unique<Tree>(params.resolution)), scratch_(std::make_unique<Scratch>()) {
   // the band's voxel heights (bandKeys) with one voxel of margin each way
+  // (a height outside the tree's range: its end of the key range)
   if (params.band_only && params.z_min <= params.z_max) {
-    band_lo_ = static_cast<uint16_t>(std::max(0L, heightKey(params.z_min, params.resolution) - 1));
-    band_hi_ = static_cast<uint16_t>(std::min(65535L, heightKey(params.z_max, params.resolution) + 1));
+    octomap::key_type k = 0;
+    if (tree_->coordToKeyChecked(params.z_min, k)) band_lo_ = k > 0 ? static_cast<uint16_t>(k - 1) : 0;
+    else band_lo_ = params.z_min < 0 ? 0 : 0xffff;
+    if (tree_->coordToKeyChecked(params.z_max, k)) band_hi_ = k < 0xffff ? static_cast<uint16_t>(k + 1) : 0xffff;
+    else band_hi_ = params.z_max < 0 ? 0 : 0xffff;
     scratch_->reported.resize(std::size_t{1} << 16);
     scratch_->batch_bits.resize(std::size_t{1} << 16);
   }

@@ -44,8 +44,8 @@ struct OctoMapperParams {
   double z_max = 0.5;
   double max_range = 5.0;    // m, longer rays are truncated (free space only)
   double grow_margin = 2.0;  // m added around the map when the grid grows
-  // Store only the band's voxels (the grid is the same; the tree of a ground robot about a third
-  // the size). false: every voxel the rays pass, as octomap's insertPointCloud stores them.
+  // Store only the band's voxels (the grid is the same, the tree smaller). false: every voxel
+  // the rays pass, as octomap's insertPointCloud stores them.
   bool band_only = true;
 };
 
@@ -79,7 +79,8 @@ class OctoMapper {
   void computeUpdate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin, bool lazy);
   void ensureCovers(double x, double y);
   bool inBand(const octomap::OcTreeKey& k) const;
-  // A voxel outside the band: its column is reported unless one was reported since clear().
+  // A voxel outside the band: its column is reported unless it was since clear() (in a batch:
+  // unless the batch touched it already; finishBatch reports the batch's).
   void touchColumn(uint16_t kx, uint16_t ky);
   // Highest voxel centre height the band projection looks at.
   double zTop() const;
