@@ -63,6 +63,7 @@ add_library(acslam_core
   core/src/metrics/oracle.cpp
   core/src/mapping/octo_mapper.cpp
   core/src/slam/agent_slam.cpp
+  core/src/slam/orb_features.cpp
   core/src/slam/pose_estimation.cpp
   core/src/slam/pose_graph.cpp
   core/src/slam/rgbd_frame.cpp
@@ -98,6 +99,8 @@ add_library(acslam_sim
 target_compile_options(acslam_sim PRIVATE ${ACSLAM_WARNINGS})
 # The renderer floors two texture coordinates per pixel: with SSE4.1 (every x86-64 CPU since
 # 2008) that is one roundsd instead of a convert-compare-subtract; the images are identical.
+# OrbFeatures must round its floats as OpenCV's ORB does: no fused multiply-adds
+set_source_files_properties(core/src/slam/orb_features.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   include(CheckCXXSourceRuns)
   set(CMAKE_REQUIRED_FLAGS -msse4.1)
@@ -228,7 +231,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} acslam_plugin_algorithms acslam_core gtest_main)
   endforeach()
   # Simulator tests: plain gtest.
-  foreach(t test_sim_world test_sim_physics test_sim_sensors test_slam_tracking test_oracle)
+  foreach(t test_sim_world test_sim_physics test_sim_sensors test_slam_tracking test_orb_features test_oracle)
     catkin_add_gtest(${t} test/${t}.cpp)
     add_dependencies(acslam_unit_tests ${t})
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})

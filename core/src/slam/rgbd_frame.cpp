@@ -16,14 +16,21 @@ int RgbdFrame::validPoints() const {
   return n;
 }
 
-OrbExtractor::OrbExtractor(const OrbParams& p)
-    : orb_(cv::ORB::create(p.features, p.scale_factor, p.levels, p.edge_threshold, 0, 2, cv::ORB::HARRIS_SCORE,
-                           p.patch_size, p.fast_threshold)) {}
+OrbExtractor::OrbExtractor(const OrbParams& p) {
+  if (p.opencv || p.patch_size == 31)
+    orb_ = cv::ORB::create(p.features, p.scale_factor, p.levels, p.edge_threshold, 0, 2, cv::ORB::HARRIS_SCORE,
+                           p.patch_size, p.fast_threshold);
+  else
+    features_.emplace(p.features, p.scale_factor, p.levels, p.edge_threshold, p.patch_size, p.fast_threshold);
+}
 
 RgbdFrame OrbExtractor::extract(const cv::Mat& gray, const cv::Mat& depth, const PinholeCamera& cam, double stamp) const {
   RgbdFrame f;
   f.stamp = stamp;
-  orb_->detectAndCompute(gray, cv::noArray(), f.keypoints, f.descriptors);
+  if (features_)
+    features_->detectAndCompute(gray, &f.keypoints, &f.descriptors);
+  else
+    orb_->detectAndCompute(gray, cv::noArray(), f.keypoints, f.descriptors);
   f.points.resize(f.keypoints.size(), Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < f.keypoints.size(); ++i) {
     const int u = static_cast<int>(std::lround(f.keypoints[i].pt.x));  // OpenCV: pixel centres at integers

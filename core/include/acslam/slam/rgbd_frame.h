@@ -6,9 +6,13 @@
 #include <cstring>
 #include <vector>
 
+#include <optional>
+
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+
+#include "acslam/slam/orb_features.h"
 
 namespace acslam {
 
@@ -26,6 +30,9 @@ struct OrbParams {
   int edge_threshold = 15;  // small images: 15 px patches instead of ORB's 31
   int patch_size = 15;
   int fast_threshold = 12;
+  // cv::ORB itself instead of OrbFeatures (the same features, bit for bit, at about 1.7 times the
+  // time on 160x120 images); patch_size 31 always uses cv::ORB (its learned test pattern)
+  bool opencv = false;
 };
 
 struct RgbdFrame {
@@ -45,7 +52,8 @@ class OrbExtractor {
   RgbdFrame extract(const cv::Mat& gray, const cv::Mat& depth, const PinholeCamera& camera, double stamp) const;
 
  private:
-  cv::Ptr<cv::ORB> orb_;
+  cv::Ptr<cv::ORB> orb_;               // when params.opencv or patch_size 31
+  std::optional<OrbFeatures> features_;  // otherwise
 };
 
 // Hamming distance of two 32-byte ORB descriptors (inline: the matchers' inner loop).

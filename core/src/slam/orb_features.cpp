@@ -1,0 +1,370 @@
+#include "acslam/slam/orb_features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+// The floats below (Harris responses, rotated test points) must round as OpenCV's do: no fused
+// multiply-adds (CMakeLists.txt also compiles this file with -ffp-contract=off).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
+namespace acslam {
+
+namespace {
+
+// the radius-3 circle of FAST, in order around it: (dx, dy)
+constexpr int kCircle[16][2] = {{0, -3}, {1, -3}, {2, -2},  {3, -1}, {3, 0},  {3, 1},   {2, 2},   {1, 3},
+                                {0, 3},  {-1, 3}, {-2, 2}, {-3, 1}, {-3, 0}, {-3, -1}, {-2, -2}, {-1, -3}};
+
+// 9 consecutive set bits in the circular 16-bit mask m
+inline bool hasArc9(uint32_t m) {
+  const uint32_t x = m | (m << 16);
+  uint32_t r = x & (x >> 1);  // bit i: bits i, i+1 of x
+  r &= r >> 2;                // i..i+3
+  r &= r >> 4;                // i..i+7
+  r &= x >> 8;                // i..i+8
+  return (r & 0xFFFFu) != 0;
+}
+
+// The largest t for which some arc of 9 lies entirely above c + t (bright) or below c - t, minus
+// 1: cv::FAST's score, at least `threshold` for a corner. Only the polarity of the corner's own
+// arc counts: every other arc of 9 overlaps it, so its minimum of the other sign is negative.
+inline int cornerScore(const uint8_t* p, const int* ofs, int threshold, bool bright) {
+  int e[24];  // how far each circle pixel lies beyond the centre on the corner's side, twice round
+  const int c = p[0];
+  for (int k = 0; k < 16; ++k) e[k] = bright ? p[ofs[k]] - c : c - p[ofs[k]];
+  for (int k = 0; k < 8; ++k) e[16 + k] = e[k];
+  int best = threshold;
+  for (int s = 0; s < 16; ++s) {
+    int m = e[s];
+    for (int j = 1; j < 9 && m > best; ++j) m = std::min(m, e[s + j]);
+    best = std::max(best, m);
+  }
+  return best - 1;
+}
+
+// the corner test of one pixel without SIMD: 0 = none, 1 = bright arc, 2 = dark arc
+inline int cornerType(const uint8_t* p, const int* ofs, int threshold) {
+  const int hi = p[0] + threshold, lo = p[0] - threshold;
+  uint32_t bright = 0, dark = 0;
+  for (int k = 0; k < 16; ++k) {
+    const int v = p[ofs[k]];
+    bright |= static_cast<uint32_t>(v > hi) << k;
+    dark |= static_cast<uint32_t>(v < lo) << k;
+  }
+  return hasArc9(bright) ? 1 : hasArc9(dark) ? 2 : 0;
+}
+
+#if defined(__SSE2__)
+// Per lane, the largest over the 16 arcs of 9 of the smallest e[k] on the arc (e: 16 circle
+// pixels' excess on one side, saturated at 0): two, four, eight, nine consecutive by doubling.
+inline __m128i bestArcMin(const __m128i* e) {
+  __m128i two[16], four[16], best = _mm_setzero_si128();
+  for (int k = 0; k < 16; ++k) two[k] = _mm_min_epu8(e[k], e[(k + 1) & 15]);
+  for (int k = 0; k < 16; ++k) four[k] = _mm_min_epu8(two[k], two[(k + 2) & 15]);
+  for (int k = 0; k < 16; ++k)
+    best = _mm_max_epu8(best, _mm_min_epu8(_mm_min_epu8(four[k], four[(k + 4) & 15]), e[(k + 8) & 15]));
+  return best;
+}
+#endif
+
+}  // namespace
+
+void detectFastCorners(const cv::Mat& image, int threshold, std::vector<cv::KeyPoint>* keypoints) {
+  if (image.type() != CV_8UC1) throw std::invalid_argument("detectFastCorners: the image must be CV_8UC1");
+  keypoints->clear();
+  threshold = std::min(std::max(threshold, 0), 255);
+  const int rows = image.rows, cols = image.cols;
+  if (rows < 7 || cols < 7) return;
+  const int step = static_cast<int>(image.step);
+  int ofs[16];
+  for (int k = 0; k < 16; ++k) ofs[k] = kCircle[k][0] + kCircle[k][1] * step;
+
+  // scores of the corners, 0 elsewhere (the suppression compares with all 8 neighbours)
+  std::vector<uint8_t> score(static_cast<std::size_t>(rows) * cols, 0);
+  std::vector<int> corners;  // y * cols + x, in row order
+  auto addCorner = [&](const uint8_t* p, int x, int y, bool bright) {
+    score[static_cast<std::size_t>(y) * cols + x] = static_cast<uint8_t>(cornerScore(p, ofs, threshold, bright));
+    corners.push_back(y * cols + x);
+  };
+
+  for (int y = 3; y < rows - 3; ++y) {
+    const uint8_t* row = image.ptr<uint8_t>(y);
+    int x = 3;
+#if defined(__SSE2__)
+    // 16 pixels at a time; the last 16 end at cols - 4 and may overlap pixels already done
+    if (cols >= 3 + 16 + 3) {
+      const __m128i t = _mm_set1_epi8(static_cast<char>(threshold)), zero = _mm_setzero_si128();
+      uint8_t* srow = &score[static_cast<std::size_t>(y) * cols];
+      for (int done = 3; done < cols - 3; done = x + 16) {
+        x = std::min(done, cols - 19);
+        const uint8_t* p = row + x;
+        const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+        __m128i up[16], down[16];  // circle pixels above the centre, below it (0 when not)
+        auto load = [&](int k) {
+          const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + ofs[k]));
+          up[k] = _mm_subs_epu8(v, c);
+          down[k] = _mm_subs_epu8(c, v);
+        };
+        for (int k = 0; k < 16; k += 4) load(k);
+        // an arc of 9 covers two neighbours among pixels 0, 4, 8, 12
+        auto pairs = [](const __m128i* m) {
+          return _mm_max_epu8(_mm_max_epu8(_mm_min_epu8(m[0], m[4]), _mm_min_epu8(m[4], m[8])),
+                              _mm_max_epu8(_mm_min_epu8(m[8], m[12]), _mm_min_epu8(m[12], m[0])));
+        };
+        if (_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_subs_epu8(_mm_max_epu8(pairs(up), pairs(down)), t), zero)) == 0xFFFF)
+          continue;
+        for (int k = 0; k < 16; ++k)
+          if (k % 4) load(k);
+        // a corner when its best arc exceeds the threshold; its score is that excess minus 1
+        const __m128i best = _mm_max_epu8(bestArcMin(up), bestArcMin(down));
+        const __m128i corner = _mm_xor_si128(_mm_cmpeq_epi8(_mm_subs_epu8(best, t), zero), _mm_set1_epi8(-1));
+        int mask = _mm_movemask_epi8(corner) & (0xFFFF << (done - x));
+        if (!mask) continue;
+        const __m128i s = _mm_and_si128(_mm_subs_epu8(best, _mm_set1_epi8(1)), corner);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(srow + x), s);
+        while (mask) {
+          const int i = __builtin_ctz(static_cast<unsigned>(mask));
+          mask &= mask - 1;
+          corners.push_back(y * cols + x + i);
+        }
+      }
+      continue;
+    }
+#endif
+    for (; x < cols - 3; ++x)
+      if (const int type = cornerType(row + x, ofs, threshold)) addCorner(row + x, x, y, type == 1);
+  }
+
+  for (const int id : corners) {
+    const int s = score[id];
+    const uint8_t* a = &score[id - cols];
+    const uint8_t* b = &score[id];
+    const uint8_t* c = &score[id + cols];
+    if (s > a[-1] && s > a[0] && s > a[1] && s > b[-1] && s > b[1] && s > c[-1] && s > c[0] && s > c[1])
+      keypoints->emplace_back(static_cast<float>(id % cols), static_cast<float>(id / cols), 7.f, -1.f,
+                              static_cast<float>(s));
+  }
+}
+
+namespace {
+
+// Harris corner measure of a 7x7 block (cv::ORB's, same integer sums and float expression)
+float harrisResponse(const cv::Mat& img, int x, int y) {
+  constexpr int kBlock = 7, r = kBlock / 2;
+  const int step = static_cast<int>(img.step);
+  const float scale = 1.f / ((1 << 2) * kBlock * 255.f);
+  const float scale_sq_sq = scale * scale * scale * scale;
+  const float k = 0.04f;
+  int a = 0, b = 0, c = 0;
+  for (int i = 0; i < kBlock; ++i) {
+    const uint8_t* ptr = img.ptr<uint8_t>(y - r + i) + x - r;
+    for (int j = 0; j < kBlock; ++j, ++ptr) {
+      const int ix = (ptr[1] - ptr[-1]) * 2 + (ptr[-step + 1] - ptr[-step - 1]) + (ptr[step + 1] - ptr[step - 1]);
+      const int iy = (ptr[step] - ptr[-step]) * 2 + (ptr[step - 1] - ptr[-step - 1]) + (ptr[step + 1] - ptr[-step + 1]);
+      a += ix * ix;
+      b += iy * iy;
+      c += ix * iy;
+    }
+  }
+  return ((float)a * b - (float)c * c - k * ((float)a + b) * ((float)a + b)) * scale_sq_sq;
+}
+
+// orientation by the intensity centroid of the circular patch (cv::ORB's moments)
+float centroidAngle(const cv::Mat& img, int x, int y, const std::vector<int>& umax, int half) {
+  const uint8_t* center = img.ptr<uint8_t>(y) + x;
+  const int step = static_cast<int>(img.step);
+  int m01 = 0, m10 = 0;
+  for (int u = -half; u <= half; ++u) m10 += u * center[u];
+  for (int v = 1; v <= half; ++v) {
+    int v_sum = 0;
+    const int d = umax[v];
+    for (int u = -d; u <= d; ++u) {
+      const int plus = center[u + v * step], minus = center[u - v * step];
+      v_sum += plus - minus;
+      m10 += u * (plus + minus);
+    }
+    m01 += v * v_sum;
+  }
+  return cv::fastAtan2(static_cast<float>(m01), static_cast<float>(m10));
+}
+
+}  // namespace
+
+OrbFeatures::OrbFeatures(int features, float scale_factor, int levels, int edge_threshold, int patch_size,
+                         int fast_threshold)
+    : features_(features),
+      levels_(levels),
+      edge_threshold_(edge_threshold),
+      patch_size_(patch_size),
+      fast_threshold_(fast_threshold),
+      scale_factor_(scale_factor) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("OrbFeatures: " + what); };
+  if (features < 1) bad("features must be >= 1, got " + std::to_string(features));
+  if (!(scale_factor > 1.f)) bad("scale_factor must be > 1, got " + std::to_string(scale_factor));
+  if (levels < 1 || levels > 16) bad("levels must be in [1, 16], got " + std::to_string(levels));
+  if (edge_threshold < 0) bad("edge_threshold must be >= 0, got " + std::to_string(edge_threshold));
+  if (patch_size < 2 || patch_size == 31)
+    bad("patch_size must be >= 2 and not 31 (OpenCV's learned pattern), got " + std::to_string(patch_size));
+
+  // features per level: a geometric series over the levels (as cv::ORB, float arithmetic)
+  per_level_.resize(levels);
+  const float factor = static_cast<float>(1.0 / scale_factor_);
+  float wanted = features * (1 - factor) / (1 - static_cast<float>(std::pow(static_cast<double>(factor), levels)));
+  int sum = 0;
+  for (int l = 0; l < levels - 1; ++l) {
+    per_level_[l] = cvRound(wanted);
+    sum += per_level_[l];
+    wanted *= factor;
+  }
+  per_level_[levels - 1] = std::max(features - sum, 0);
+
+  // half-width of the circular patch at each row offset, made symmetric about the diagonal
+  const int half = patch_size / 2;
+  umax_.assign(half + 2, 0);
+  const int vmax = cvFloor(half * std::sqrt(2.f) / 2 + 1), vmin = cvCeil(half * std::sqrt(2.f) / 2);
+  for (int v = 0; v <= vmax; ++v) umax_[v] = cvRound(std::sqrt(static_cast<double>(half) * half - v * v));
+  for (int v = half, v0 = 0; v >= vmin; --v) {
+    while (umax_[v0] == umax_[v0 + 1]) ++v0;
+    umax_[v] = v0;
+    ++v0;
+  }
+
+  blur_kernel_ = cv::getGaussianKernel(7, 2, CV_32F);
+
+  // OpenCV's pattern for patch sizes other than 31: 512 points from its RNG with a fixed seed
+  cv::RNG rng(0x34985739);
+  pattern_x_.resize(512);
+  pattern_y_.resize(512);
+  for (int i = 0; i < 512; ++i) {
+    pattern_x_[i] = static_cast<float>(rng.uniform(-half, half + 1));
+    pattern_y_[i] = static_cast<float>(rng.uniform(-half, half + 1));
+  }
+}
+
+void OrbFeatures::detectAndCompute(const cv::Mat& gray, std::vector<cv::KeyPoint>* keypoints,
+                                   cv::Mat* descriptors) const {
+  if (gray.type() != CV_8UC1) throw std::invalid_argument("OrbFeatures: the image must be CV_8UC1");
+  keypoints->clear();
+  descriptors->release();
+  if (gray.empty()) return;
+
+  // the pyramid: each level resized from the one before and surrounded by its mirror image,
+  // stacked in one buffer so that a single Gaussian blur serves all levels
+  const int half = patch_size_ / 2;
+  const int border = std::max(edge_threshold_, std::max(cvCeil(half * std::sqrt(2.0)), 9 / 2)) + 1;
+  std::vector<cv::Rect> level(levels_);
+  std::vector<float> scale(levels_);
+  int rows = 0, cols = 0;
+  for (int l = 0; l < levels_; ++l) {
+    scale[l] = static_cast<float>(std::pow(scale_factor_, static_cast<double>(l)));
+    const cv::Size sz(cvRound(gray.cols / scale[l]), cvRound(gray.rows / scale[l]));
+    level[l] = cv::Rect(border, rows + border, sz.width, sz.height);
+    rows += sz.height + 2 * border;
+    cols = std::max(cols, sz.width + 2 * border);
+  }
+  cv::Mat pyramid(rows, cols, CV_8UC1, cv::Scalar(0));
+  cv::Mat prev;
+  for (int l = 0; l < levels_; ++l) {
+    const cv::Rect& r = level[l];
+    cv::Mat ext = pyramid(cv::Rect(r.x - border, r.y - border, r.width + 2 * border, r.height + 2 * border));
+    cv::Mat cur = pyramid(r);
+    if (l == 0) {
+      cv::copyMakeBorder(gray, ext, border, border, border, border, cv::BORDER_REFLECT_101);
+    } else {
+      cv::resize(prev, cur, r.size(), 0, 0, cv::INTER_LINEAR_EXACT);
+      cv::copyMakeBorder(cur, ext, border, border, border, border, cv::BORDER_REFLECT_101 + cv::BORDER_ISOLATED);
+    }
+    prev = cur;
+  }
+
+  // FAST corners per level, away from the edge, the best twice as many as wanted by their FAST
+  // score, then the wanted number by their Harris measure
+  std::vector<cv::KeyPoint> all, found;
+  std::vector<int> count(levels_);
+  for (int l = 0; l < levels_; ++l) {
+    const cv::Mat img = pyramid(level[l]);
+    detectFastCorners(img, fast_threshold_, &found);
+    cv::KeyPointsFilter::runByImageBorder(found, img.size(), edge_threshold_);
+    cv::KeyPointsFilter::retainBest(found, 2 * per_level_[l]);
+    count[l] = static_cast<int>(found.size());
+    for (auto& k : found) {
+      k.octave = l;
+      k.size = patch_size_ * scale[l];
+    }
+    all.insert(all.end(), found.begin(), found.end());
+  }
+  if (all.empty()) return;
+  for (auto& k : all)
+    k.response = harrisResponse(pyramid(level[k.octave]), cvRound(k.pt.x), cvRound(k.pt.y));
+  keypoints->reserve(features_);
+  std::size_t offset = 0;
+  for (int l = 0; l < levels_; ++l) {
+    found.assign(all.begin() + offset, all.begin() + offset + count[l]);
+    offset += count[l];
+    cv::KeyPointsFilter::retainBest(found, per_level_[l]);
+    keypoints->insert(keypoints->end(), found.begin(), found.end());
+  }
+  for (auto& k : *keypoints) {
+    k.angle = centroidAngle(pyramid(level[k.octave]), cvRound(k.pt.x), cvRound(k.pt.y), umax_, half);
+    k.pt *= scale[k.octave];
+  }
+
+  // rotated binary tests on the levels blurred inside (their mirrored borders stay sharp, as
+  // cv::ORB blurs each level's ROI in place). cv::GaussianBlur on an ROI whose border is not
+  // isolated takes OpenCV's float path: its 7-tap float kernel through sepFilter2D, which gives
+  // the same pixels on the whole buffer at once and without building the kernel every call.
+  cv::Mat blurred;
+  cv::sepFilter2D(pyramid, blurred, CV_8U, blur_kernel_, blur_kernel_, cv::Point(-1, -1), 0, cv::BORDER_REFLECT_101);
+  for (const cv::Rect& r : level) blurred(r).copyTo(pyramid(r));
+  descriptors->create(static_cast<int>(keypoints->size()), 32, CV_8UC1);
+  const int step = static_cast<int>(pyramid.step);
+  for (std::size_t j = 0; j < keypoints->size(); ++j) {
+    const cv::KeyPoint& k = (*keypoints)[j];
+    const cv::Rect& r = level[k.octave];
+    const float s = 1.f / scale[k.octave];
+    const float angle = k.angle * static_cast<float>(CV_PI / 180.f);
+    const float a = static_cast<float>(std::cos(static_cast<double>(angle))), b = static_cast<float>(std::sin(static_cast<double>(angle)));
+    const uint8_t* center = pyramid.ptr<uint8_t>(cvRound(k.pt.y * s) + r.y) + cvRound(k.pt.x * s) + r.x;
+    // the rotated test points, rounded to pixels (float products and differences as OpenCV's;
+    // the SSE conversion rounds to nearest even, as cvRound)
+    int off[512];
+    int i = 0;
+#if defined(__SSE2__)
+    const __m128 va = _mm_set1_ps(a), vb = _mm_set1_ps(b);
+    const __m128i vstep = _mm_set1_epi32(step);
+    for (; step < 32768 && i + 4 <= 512; i += 4) {
+      const __m128 px = _mm_loadu_ps(&pattern_x_[i]), py = _mm_loadu_ps(&pattern_y_[i]);
+      const __m128i ix = _mm_cvtps_epi32(_mm_sub_ps(_mm_mul_ps(px, va), _mm_mul_ps(py, vb)));
+      const __m128i iy = _mm_cvtps_epi32(_mm_add_ps(_mm_mul_ps(px, vb), _mm_mul_ps(py, va)));
+      // iy * step in 16-bit halves (SSE2 has no 32-bit multiply): |iy| <= patch, step < 2^15
+      const __m128i prod = _mm_or_si128(_mm_mullo_epi16(iy, vstep), _mm_slli_epi32(_mm_mulhi_epi16(iy, vstep), 16));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&off[i]), _mm_add_epi32(prod, ix));
+    }
+#endif
+    for (; i < 512; ++i) {
+      const float x = pattern_x_[i] * a - pattern_y_[i] * b, y = pattern_x_[i] * b + pattern_y_[i] * a;
+      off[i] = cvRound(y) * step + cvRound(x);
+    }
+    uint8_t* desc = descriptors->ptr<uint8_t>(static_cast<int>(j));
+    for (int byte = 0; byte < 32; ++byte) {
+      const int* o = &off[16 * byte];
+      int val = 0;
+      for (int bit = 0; bit < 8; ++bit) val |= (center[o[2 * bit]] < center[o[2 * bit + 1]]) << bit;
+      desc[byte] = static_cast<uint8_t>(val);
+    }
+  }
+}
+
+}  // namespace acslam

@@ -1,0 +1,191 @@
+// OrbFeatures and detectFastCorners against OpenCV's ORB and FAST: the same keypoints in the same
+// order, the same floats and the same descriptor bits, on rendered frames of both worlds (ground
+// robots and the UAV), noise, blurred noise, blocks, flat images, tiny images and ROIs.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "acslam/sim/simulator.h"
+#include "acslam/sim/slam_adapters.h"
+#include "acslam/slam/orb_features.h"
+#include "acslam/slam/rgbd_frame.h"
+#include "sim_helpers.h"
+
+using namespace acslam;
+using acslam_test::sourceDir;
+
+namespace {
+
+// every 7th camera frame of all agents driving arcs for 40 simulated seconds
+std::vector<cv::Mat> renderedFrames(const std::string& world) {
+  const auto w = sim::openWorld(sourceDir() + "/worlds/" + world);
+  sim::Simulator s(*w, {0.01, 3});
+  std::vector<cv::Mat> out;
+  int n = 0;
+  s.onCamera([&](std::size_t, const sim::CameraFrame& f) {
+    if (n++ % 7 == 0) out.push_back(f.intensity.clone());
+  });
+  for (std::size_t i = 0; i < s.agents(); ++i) s.setCommand(i, 0.25, i % 2 ? 0.3 : -0.2);
+  for (int k = 0; k < 4000; ++k) s.step();
+  return out;
+}
+
+std::vector<cv::Mat> syntheticImages() {
+  std::vector<cv::Mat> out;
+  cv::RNG rng(7);
+  for (int i = 0; i < 12; ++i) {
+    cv::Mat m(120, 160, CV_8UC1);
+    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+    if (i % 3) cv::GaussianBlur(m, m, cv::Size(5, 5), 0.6 * (i % 3));
+    out.push_back(m);
+  }
+  for (int i = 0; i < 6; ++i) {  // blocks of random grey with sharp corners, as the worlds' textures
+    cv::Mat m(150, 200, CV_8UC1);
+    const int b = 4 + 3 * i;
+    for (int y = 0; y < m.rows; y += b)
+      for (int x = 0; x < m.cols; x += b)
+        m(cv::Rect(x, y, std::min(b, m.cols - x), std::min(b, m.rows - y))).setTo(rng.uniform(0, 256));
+    out.push_back(m);
+  }
+  out.push_back(cv::Mat(120, 160, CV_8UC1, cv::Scalar(0)));
+  out.push_back(cv::Mat(120, 160, CV_8UC1, cv::Scalar(255)));
+  cv::Mat stripes(120, 160, CV_8UC1);
+  for (int x = 0; x < stripes.cols; ++x) stripes.col(x).setTo((x / 5) % 2 ? 255 : 0);
+  out.push_back(stripes);
+  return out;
+}
+
+std::string describe(const cv::KeyPoint& k) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "(" << k.pt.x << ", " << k.pt.y << ") size " << k.size << " angle " << k.angle << " response " << k.response
+    << " octave " << k.octave << " class " << k.class_id;
+  return s.str();
+}
+
+bool sameKeypoints(const std::vector<cv::KeyPoint>& a, const std::vector<cv::KeyPoint>& b, std::string* why) {
+  if (a.size() != b.size()) {
+    *why = std::to_string(a.size()) + " keypoints instead of " + std::to_string(b.size());
+    return false;
+  }
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const cv::KeyPoint &p = a[i], &q = b[i];
+    if (p.pt != q.pt || p.size != q.size || p.angle != q.angle || p.response != q.response || p.octave != q.octave ||
+        p.class_id != q.class_id) {
+      *why = "keypoint " + std::to_string(i) + ": " + describe(p) + " instead of " + describe(q);
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(FastCorners, SameAsOpenCvFast) {
+  std::vector<cv::Mat> images = syntheticImages();
+  for (const auto& f : renderedFrames("house.yaml")) images.push_back(f);
+  cv::RNG rng(11);
+  for (const cv::Size sz : {cv::Size(7, 7), cv::Size(6, 30), cv::Size(21, 9), cv::Size(22, 9), cv::Size(23, 12),
+                            cv::Size(37, 40), cv::Size(38, 8)}) {  // around the 16-pixel blocks' limits
+    cv::Mat m(sz, CV_8UC1);
+    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+    images.push_back(m);
+  }
+  images.push_back(images[0](cv::Rect(5, 9, 101, 77)));  // an ROI: nothing outside it may be read
+  long corners = 0;
+  for (std::size_t i = 0; i < images.size(); ++i)
+    for (const int t : {0, 1, 12, 40, 254, 255}) {
+      std::vector<cv::KeyPoint> want, got;
+      cv::FAST(images[i], want, t, true);
+      detectFastCorners(images[i], t, &got);
+      std::string why;
+      EXPECT_TRUE(sameKeypoints(got, want, &why)) << "image " << i << " (" << images[i].cols << "x" << images[i].rows
+                                                  << "), threshold " << t << ": " << why;
+      corners += static_cast<long>(want.size());
+    }
+  EXPECT_GT(corners, 100000) << "the images have corners to compare";
+}
+
+TEST(OrbFeatures, SameAsOpenCvOrb) {
+  std::vector<cv::Mat> images = syntheticImages();
+  for (const char* w : {"house.yaml", "warehouse.yaml"})
+    for (const auto& f : renderedFrames(w)) images.push_back(f);
+  images.push_back(images[0](cv::Rect(3, 4, 150, 110)));
+  struct P {
+    int features;
+    float scale;
+    int levels, edge, patch, fast;
+  };
+  // the experiments' parameters first, then more levels than fit, few and coarse levels, a
+  // border set by the patch instead of the edge threshold, a large patch
+  for (const P p : {P{400, 1.2f, 4, 15, 15, 12}, P{500, 1.2f, 8, 15, 15, 20}, P{1000, 1.5f, 3, 19, 19, 7},
+                    P{150, 1.3f, 1, 5, 15, 12}, P{300, 1.2f, 4, 31, 25, 10}}) {
+    const auto cv_orb = cv::ORB::create(p.features, p.scale, p.levels, p.edge, 0, 2, cv::ORB::HARRIS_SCORE, p.patch, p.fast);
+    const OrbFeatures ours(p.features, p.scale, p.levels, p.edge, p.patch, p.fast);
+    long keypoints = 0;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      std::vector<cv::KeyPoint> want, got;
+      cv::Mat want_d, got_d;
+      cv_orb->detectAndCompute(images[i], cv::noArray(), want, want_d);
+      ours.detectAndCompute(images[i], &got, &got_d);
+      const std::string what = "features " + std::to_string(p.features) + ", levels " + std::to_string(p.levels) +
+                               ", patch " + std::to_string(p.patch) + ", image " + std::to_string(i);
+      std::string why;
+      ASSERT_TRUE(sameKeypoints(got, want, &why)) << what << ": " << why;
+      ASSERT_EQ(got_d.rows, want_d.rows) << what;
+      if (want_d.empty()) continue;
+      ASSERT_EQ(got_d.type(), CV_8UC1);
+      ASSERT_EQ(got_d.cols, 32);
+      EXPECT_EQ(cv::norm(got_d, want_d, cv::NORM_HAMMING), 0) << what << ": descriptor bits differ";
+      keypoints += static_cast<long>(want.size());
+    }
+    EXPECT_GT(keypoints, 20L * static_cast<long>(images.size())) << "levels " << p.levels;
+  }
+}
+
+TEST(OrbFeatures, ExtractorDefaultsToOrbFeaturesWithOpenCvsResult) {
+  const auto w = sim::openWorld(sourceDir() + "/worlds/house.yaml");
+  const PinholeCamera cam = sim::pinholeCamera(w->spec.robots[0].camera);
+  OrbParams cv_params;
+  cv_params.opencv = true;
+  const OrbExtractor ours, opencv(cv_params);
+  sim::Simulator s(*w, {0.01, 5});
+  int frames = 0;
+  s.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
+    if (i != 0) return;
+    ++frames;
+    const RgbdFrame a = ours.extract(f.intensity, f.depth, cam, f.stamp), b = opencv.extract(f.intensity, f.depth, cam, f.stamp);
+    std::string why;
+    ASSERT_TRUE(sameKeypoints(a.keypoints, b.keypoints, &why)) << "frame " << frames << ": " << why;
+    ASSERT_EQ(cv::norm(a.descriptors, b.descriptors, cv::NORM_HAMMING), 0);
+    ASSERT_EQ(a.points, b.points);
+  });
+  s.setCommand(0, 0.3, 0.2);
+  for (int k = 0; k < 1000; ++k) s.step();
+  EXPECT_GE(frames, 90);
+}
+
+TEST(OrbFeatures, RejectsWhatItCannotComputeAsOpenCv) {
+  EXPECT_THROW(OrbFeatures(400, 1.2f, 4, 31, 31, 20), std::invalid_argument);  // OpenCV's learned pattern
+  EXPECT_THROW(OrbFeatures(400, 1.0f, 4, 15, 15, 12), std::invalid_argument);
+  EXPECT_THROW(OrbFeatures(400, 1.2f, 0, 15, 15, 12), std::invalid_argument);
+  EXPECT_THROW(OrbFeatures(0, 1.2f, 4, 15, 15, 12), std::invalid_argument);
+  const OrbFeatures orb(400, 1.2f, 4, 15, 15, 12);
+  std::vector<cv::KeyPoint> k;
+  cv::Mat d;
+  EXPECT_THROW(orb.detectAndCompute(cv::Mat(120, 160, CV_8UC3, cv::Scalar::all(0)), &k, &d), std::invalid_argument);
+  EXPECT_THROW(detectFastCorners(cv::Mat(120, 160, CV_16UC1, cv::Scalar(0)), 12, &k), std::invalid_argument);
+  orb.detectAndCompute(cv::Mat(), &k, &d);
+  EXPECT_TRUE(k.empty());
+  EXPECT_TRUE(d.empty());
+  // patch size 31 still works through OrbExtractor, which hands it to cv::ORB
+  OrbParams p;
+  p.patch_size = 31;
+  p.edge_threshold = 31;
+  EXPECT_NO_THROW(OrbExtractor{p});
+}
