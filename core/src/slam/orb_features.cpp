@@ -260,8 +260,7 @@ void OrbFeatures::detectAndCompute(const cv::Mat& gray, std::vector<cv::KeyPoint
   descriptors->release();
   if (gray.empty()) return;
 
-  // the pyramid: each level resized from the one before and surrounded by its mirror image,
-  // stacked in one buffer so that a single Gaussian blur serves all levels
+  // the pyramid: each level resized from the one before and surrounded by its mirror image
   const int half = patch_size_ / 2;
   const int border = std::max(edge_threshold_, std::max(cvCeil(half * std::sqrt(2.0)), 9 / 2)) + 1;
   std::vector<cv::Rect> level(levels_);
@@ -323,11 +322,14 @@ void OrbFeatures::detectAndCompute(const cv::Mat& gray, std::vector<cv::KeyPoint
 
   // rotated binary tests on the levels blurred inside (their mirrored borders stay sharp, as
   // cv::ORB blurs each level's ROI in place). cv::GaussianBlur on an ROI whose border is not
-  // isolated takes OpenCV's float path: its 7-tap float kernel through sepFilter2D, which gives
-  // the same pixels on the whole buffer at once and without building the kernel every call.
+  // isolated takes OpenCV's float path: its 7-tap float kernel through sepFilter2D, here with
+  // the kernel built once instead of at every call.
   cv::Mat blurred;
-  cv::sepFilter2D(pyramid, blurred, CV_8U, blur_kernel_, blur_kernel_, cv::Point(-1, -1), 0, cv::BORDER_REFLECT_101);
-  for (const cv::Rect& r : level) blurred(r).copyTo(pyramid(r));
+  for (const cv::Rect& r : level) {
+    cv::sepFilter2D(pyramid(r), blurred, CV_8U, blur_kernel_, blur_kernel_, cv::Point(-1, -1), 0,
+                    cv::BORDER_REFLECT_101);
+    blurred.copyTo(pyramid(r));
+  }
   descriptors->create(static_cast<int>(keypoints->size()), 32, CV_8UC1);
   const int step = static_cast<int>(pyramid.step);
   for (std::size_t j = 0; j < keypoints->size(); ++j) {
