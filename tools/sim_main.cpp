@@ -525,9 +525,46 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
   std::cout << std::fixed << std::setprecision(1) << "world " << world->spec.name << ", " << starts.size()
             << " poses, blur " << blur << " px, " << features << " ORB features, depth noise " << std::setprecision(4)
             << noise << " z^2\n" << std::setprecision(1);
+  // extraction time per frame on the start frames: acslam's OrbFeatures (the default) and cv::ORB,
+  // alternating 3 times (the fastest of each), and whether their features are the same
+  std::vector<acslam::sim::CameraFrame> shots(starts.size());
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    renderer.render(spec, starts[i], &shots[i]);
+    acslam::sim::applyBlur(spec, &shots[i]);
+  }
+  acslam::OrbParams cv_params = op;
+  cv_params.opencv = true;
+  const acslam::OrbExtractor cv_orb(cv_params);
+  bool identical = true;
+  for (const auto& f : shots) {
+    const acslam::RgbdFrame a = orb.extract(f.intensity, f.depth, cam, 0.0), b = cv_orb.extract(f.intensity, f.depth, cam, 0.0);
+    identical = identical && a.keypoints.size() == b.keypoints.size() && a.points == b.points &&
+                (a.descriptors.empty() ? b.descriptors.empty() : cv::norm(a.descriptors, b.descriptors, cv::NORM_HAMMING) == 0);
+    for (std::size_t k = 0; identical && k < a.keypoints.size(); ++k) {
+      const cv::KeyPoint &p = a.keypoints[k], &q = b.keypoints[k];
+      identical = p.pt == q.pt && p.size == q.size && p.angle == q.angle && p.response == q.response && p.octave == q.octave;
+    }
+  }
+  const int reps = std::max(1, 4000 / static_cast<int>(std::max<std::size_t>(1, shots.size())));
+  auto perFrame = [&](const acslam::OrbExtractor& e) {
+    const auto t0 = Clock::now();
+    for (int r = 0; r < reps; ++r)
+      for (const auto& f : shots) (void)e.extract(f.intensity, f.depth, cam, 0.0);
+    return 1e6 * std::chrono::duration<double>(Clock::now() - t0).count() / (reps * std::max<std::size_t>(1, shots.size()));
+  };
+  double us_acslam = 1e300, us_opencv = 1e300;
+  for (int round = 0; round < 3; ++round) {
+    us_acslam = std::min(us_acslam, perFrame(orb));
+    us_opencv = std::min(us_opencv, perFrame(cv_orb));
+  }
+  std::cout << "  extraction: " << std::setprecision(0) << us_acslam << " us per frame (OrbFeatures), " << us_opencv
+            << " us (cv::ORB), " << spec.width << "x" << spec.height << ", features " << (identical ? "identical" : "DIFFERENT")
+            << std::setprecision(1) << "\n";
   std::ostringstream js;
   js << std::fixed << std::setprecision(2) << "{\"bench\": \"orb\", \"world\": \"" << world->spec.name
-     << "\", \"blur\": " << blur << ", \"features\": " << features << ", \"poses\": " << starts.size() << ", \"motions\": [";
+     << "\", \"blur\": " << blur << ", \"features\": " << features << ", \"poses\": " << starts.size()
+     << ", \"extract_us\": " << us_acslam << ", \"extract_opencv_us\": " << us_opencv
+     << ", \"identical\": " << (identical ? "true" : "false") << ", \"motions\": [";
   bool first = true;
   for (const Motion& m : motions) {
     double valid = 0, matches = 0, correct = 0, inliers = 0;
