@@ -99,8 +99,14 @@ add_library(acslam_sim
 target_compile_options(acslam_sim PRIVATE ${ACSLAM_WARNINGS})
 # The renderer floors two texture coordinates per pixel: with SSE4.1 (every x86-64 CPU since
 # 2008) that is one roundsd instead of a convert-compare-subtract; the images are identical.
-# OrbFeatures must round its floats as OpenCV's ORB does: no fused multiply-adds
+# OrbFeatures must round its floats as OpenCV's ORB does: no fused multiply-adds. Its FAST rows
+# also come as AVX2 code (one file built with -mavx2, called where the CPU has AVX2).
 set_source_files_properties(core/src/slam/orb_features.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(acslam_core PRIVATE core/src/slam/fast_rows_avx2.cpp)
+  set_source_files_properties(core/src/slam/fast_rows_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
+  set_source_files_properties(core/src/slam/orb_features.cpp PROPERTIES COMPILE_DEFINITIONS ACSLAM_FAST_AVX2)
+endif()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   include(CheckCXXSourceRuns)
   set(CMAKE_REQUIRED_FLAGS -msse4.1)

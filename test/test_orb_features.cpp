@@ -97,18 +97,32 @@ TEST(FastCorners, SameAsOpenCvFast) {
     images.push_back(m);
   }
   images.push_back(images[0](cv::Rect(5, 9, 101, 77)));  // an ROI: nothing outside it may be read
-  long corners = 0;
-  for (std::size_t i = 0; i < images.size(); ++i)
-    for (const int t : {0, 1, 12, 40, 254, 255}) {
-      std::vector<cv::KeyPoint> want, got;
-      cv::FAST(images[i], want, t, true);
-      detectFastCorners(images[i], t, &got);
-      std::string why;
-      EXPECT_TRUE(sameKeypoints(got, want, &why)) << "image " << i << " (" << images[i].cols << "x" << images[i].rows
-                                                  << "), threshold " << t << ": " << why;
-      corners += static_cast<long>(want.size());
+  images.push_back(images[0](cv::Rect(40, 0, 41, 120)));  // 35 pixels per row: AVX2 falls back to SSE2
+  int variants = 0;
+  for (const FastSimd simd : {FastSimd::Auto, FastSimd::Scalar, FastSimd::Sse2, FastSimd::Avx2}) {
+    if (!fastSimdAvailable(simd)) {
+      EXPECT_THROW(detectFastCorners(images[0], 12, nullptr, simd), std::invalid_argument);
+      continue;
     }
-  EXPECT_GT(corners, 100000) << "the images have corners to compare";
+    ++variants;
+    long corners = 0;
+    for (std::size_t i = 0; i < images.size(); ++i)
+      for (const int t : {0, 1, 12, 40, 254, 255}) {
+        std::vector<cv::KeyPoint> want, got;
+        cv::FAST(images[i], want, t, true);
+        detectFastCorners(images[i], t, &got, simd);
+        std::string why;
+        EXPECT_TRUE(sameKeypoints(got, want, &why)) << "SIMD variant " << static_cast<int>(simd) << ", image " << i
+                                                    << " (" << images[i].cols << "x" << images[i].rows << "), threshold "
+                                                    << t << ": " << why;
+        corners += static_cast<long>(want.size());
+      }
+    EXPECT_GT(corners, 100000) << "the images have corners to compare";
+  }
+  RecordProperty("simd_variants", variants);
+#if defined(__x86_64__)
+  EXPECT_TRUE(fastSimdAvailable(FastSimd::Sse2));
+#endif
 }
 
 TEST(OrbFeatures, SameAsOpenCvOrb) {

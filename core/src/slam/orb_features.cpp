@@ -13,6 +13,8 @@
 #include <emmintrin.h>
 #endif
 
+#include "fast_rows.h"
+
 // The floats below (Harris responses, rotated test points) must round as OpenCV's do: no fused
 // multiply-adds (CMakeLists.txt also compiles this file with -ffp-contract=off).
 #if defined(__GNUC__) && !defined(__clang__)
@@ -67,22 +69,53 @@ inline int cornerType(const uint8_t* p, const int* ofs, int threshold) {
 }
 
 #if defined(__SSE2__)
-// Per lane, the largest over the 16 arcs of 9 of the smallest e[k] on the arc (e: 16 circle
-// pixels' excess on one side, saturated at 0): two, four, eight, nine consecutive by doubling.
-inline __m128i bestArcMin(const __m128i* e) {
-  __m128i two[16], four[16], best = _mm_setzero_si128();
-  for (int k = 0; k < 16; ++k) two[k] = _mm_min_epu8(e[k], e[(k + 1) & 15]);
-  for (int k = 0; k < 16; ++k) four[k] = _mm_min_epu8(two[k], two[(k + 2) & 15]);
-  for (int k = 0; k < 16; ++k)
-    best = _mm_max_epu8(best, _mm_min_epu8(_mm_min_epu8(four[k], four[(k + 4) & 15]), e[(k + 8) & 15]));
-  return best;
-}
+struct Sse2 {
+  using V = __m128i;
+  static constexpr int N = 16;
+  static constexpr uint32_t kAll = 0xFFFFu;
+  static V load(const uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+  static void store(uint8_t* p, V v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+  static V set1(uint8_t x) { return _mm_set1_epi8(static_cast<char>(x)); }
+  static V subs(V a, V b) { return _mm_subs_epu8(a, b); }
+  static V min(V a, V b) { return _mm_min_epu8(a, b); }
+  static V max(V a, V b) { return _mm_max_epu8(a, b); }
+  static V and_(V a, V b) { return _mm_and_si128(a, b); }
+  static V xor_(V a, V b) { return _mm_xor_si128(a, b); }
+  static V cmpeq(V a, V b) { return _mm_cmpeq_epi8(a, b); }
+  static uint32_t movemask(V v) { return static_cast<uint32_t>(_mm_movemask_epi8(v)); }
+};
 #endif
 
 }  // namespace
 
-void detectFastCorners(const cv::Mat& image, int threshold, std::vector<cv::KeyPoint>* keypoints) {
+#if defined(ACSLAM_FAST_AVX2)
+void detectFastRowsAvx2(const cv::Mat& image, int threshold, const int* ofs, uint8_t* score, std::vector<int>* corners);
+#endif
+
+bool fastSimdAvailable(FastSimd simd) {
+  switch (simd) {
+    case FastSimd::Auto:
+    case FastSimd::Scalar:
+      return true;
+    case FastSimd::Sse2:
+#if defined(__SSE2__)
+      return true;
+#else
+      return false;
+#endif
+    case FastSimd::Avx2:
+#if defined(ACSLAM_FAST_AVX2)
+      return __builtin_cpu_supports("avx2");
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+void detectFastCorners(const cv::Mat& image, int threshold, std::vector<cv::KeyPoint>* keypoints, FastSimd simd) {
   if (image.type() != CV_8UC1) throw std::invalid_argument("detectFastCorners: the image must be CV_8UC1");
+  if (!fastSimdAvailable(simd)) throw std::invalid_argument("detectFastCorners: this build or CPU lacks the SIMD asked for");
   keypoints->clear();
   threshold = std::min(std::max(threshold, 0), 255);
   const int rows = image.rows, cols = image.cols;
@@ -94,58 +127,28 @@ void detectFastCorners(const cv::Mat& image, int threshold, std::vector<cv::KeyP
   // scores of the corners, 0 elsewhere (the suppression compares with all 8 neighbours)
   std::vector<uint8_t> score(static_cast<std::size_t>(rows) * cols, 0);
   std::vector<int> corners;  // y * cols + x, in row order
-  auto addCorner = [&](const uint8_t* p, int x, int y, bool bright) {
-    score[static_cast<std::size_t>(y) * cols + x] = static_cast<uint8_t>(cornerScore(p, ofs, threshold, bright));
-    corners.push_back(y * cols + x);
-  };
-
-  for (int y = 3; y < rows - 3; ++y) {
-    const uint8_t* row = image.ptr<uint8_t>(y);
-    int x = 3;
-#if defined(__SSE2__)
-    // 16 pixels at a time; the last 16 end at cols - 4 and may overlap pixels already done
-    if (cols >= 3 + 16 + 3) {
-      const __m128i t = _mm_set1_epi8(static_cast<char>(threshold)), zero = _mm_setzero_si128();
-      uint8_t* srow = &score[static_cast<std::size_t>(y) * cols];
-      for (int done = 3; done < cols - 3; done = x + 16) {
-        x = std::min(done, cols - 19);
-        const uint8_t* p = row + x;
-        const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-        __m128i up[16], down[16];  // circle pixels above the centre, below it (0 when not)
-        auto load = [&](int k) {
-          const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + ofs[k]));
-          up[k] = _mm_subs_epu8(v, c);
-          down[k] = _mm_subs_epu8(c, v);
-        };
-        for (int k = 0; k < 16; k += 4) load(k);
-        // an arc of 9 covers two neighbours among pixels 0, 4, 8, 12
-        auto pairs = [](const __m128i* m) {
-          return _mm_max_epu8(_mm_max_epu8(_mm_min_epu8(m[0], m[4]), _mm_min_epu8(m[4], m[8])),
-                              _mm_max_epu8(_mm_min_epu8(m[8], m[12]), _mm_min_epu8(m[12], m[0])));
-        };
-        if (_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_subs_epu8(_mm_max_epu8(pairs(up), pairs(down)), t), zero)) == 0xFFFF)
-          continue;
-        for (int k = 0; k < 16; ++k)
-          if (k % 4) load(k);
-        // a corner when its best arc exceeds the threshold; its score is that excess minus 1
-        const __m128i best = _mm_max_epu8(bestArcMin(up), bestArcMin(down));
-        const __m128i corner = _mm_xor_si128(_mm_cmpeq_epi8(_mm_subs_epu8(best, t), zero), _mm_set1_epi8(-1));
-        int mask = _mm_movemask_epi8(corner) & (0xFFFF << (done - x));
-        if (!mask) continue;
-        const __m128i s = _mm_and_si128(_mm_subs_epu8(best, _mm_set1_epi8(1)), corner);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(srow + x), s);
-        while (mask) {
-          const int i = __builtin_ctz(static_cast<unsigned>(mask));
-          mask &= mask - 1;
-          corners.push_back(y * cols + x + i);
-        }
-      }
-      continue;
-    }
-#endif
-    for (; x < cols - 3; ++x)
-      if (const int type = cornerType(row + x, ofs, threshold)) addCorner(row + x, x, y, type == 1);
+  if (simd == FastSimd::Auto) {
+    static const bool avx2 = fastSimdAvailable(FastSimd::Avx2);
+    simd = avx2 && cols >= 32 + 6 ? FastSimd::Avx2 : fastSimdAvailable(FastSimd::Sse2) ? FastSimd::Sse2 : FastSimd::Scalar;
   }
+  const int lanes = simd == FastSimd::Avx2 ? 32 : simd == FastSimd::Sse2 ? 16 : 0;
+  if (lanes && cols < lanes + 6) simd = FastSimd::Scalar;  // too narrow for one vector and its circles
+#if defined(ACSLAM_FAST_AVX2)
+  if (simd == FastSimd::Avx2) detectFastRowsAvx2(image, threshold, ofs, score.data(), &corners);
+#endif
+#if defined(__SSE2__)
+  if (simd == FastSimd::Sse2) fast_rows::detect<Sse2>(image, threshold, ofs, score.data(), &corners);
+#endif
+  if (simd == FastSimd::Scalar)
+    for (int y = 3; y < rows - 3; ++y) {
+      const uint8_t* row = image.ptr<uint8_t>(y);
+      for (int x = 3; x < cols - 3; ++x)
+        if (const int type = cornerType(row + x, ofs, threshold)) {
+          score[static_cast<std::size_t>(y) * cols + x] =
+              static_cast<uint8_t>(cornerScore(row + x, ofs, threshold, type == 1));
+          corners.push_back(y * cols + x);
+        }
+    }
 
   for (const int id : corners) {
     const int s = score[id];

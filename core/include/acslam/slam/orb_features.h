@@ -19,7 +19,12 @@ namespace acslam {
 // score is the largest threshold for which it stays one, minus 1; a corner is kept when its
 // score exceeds those of its 8 neighbours (0 for pixels that are no corner). Keypoints in row
 // order, size 7, response = score. image: CV_8UC1, any step (an ROI reads nothing outside).
-void detectFastCorners(const cv::Mat& image, int threshold, std::vector<cv::KeyPoint>* keypoints);
+// simd: Auto takes AVX2 (32 pixels at a time) where the CPU has it, else SSE2 (16); the others
+// force one (the tests compare each with OpenCV) and throw std::invalid_argument where missing.
+enum class FastSimd { Auto, Scalar, Sse2, Avx2 };
+bool fastSimdAvailable(FastSimd simd);
+void detectFastCorners(const cv::Mat& image, int threshold, std::vector<cv::KeyPoint>* keypoints,
+                       FastSimd simd = FastSimd::Auto);
 
 class OrbFeatures {
  public:
