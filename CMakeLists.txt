@@ -79,6 +79,7 @@ add_library(acslam_core
   core/src/frontier_utils.cpp
   core/src/grid_map.cpp
   core/src/map_io.cpp
+  core/src/memory_tuning.cpp
   core/src/map_tools.cpp
   core/src/parameters.cpp
   core/src/plugin.cpp
@@ -229,7 +230,7 @@ if(CATKIN_ENABLE_TESTING)
       ACSLAM_SHARED_DIR="${ACSLAM_REAL_SOURCE_DIR}/../shared")
   # Algorithm tests: plain gtest, no ROS master, no pluginlib.
   foreach(t test_grid_map_io test_parameters_config test_frontier_detectors test_mapping_uncertainty test_pose_graph
-            test_exploration_plugins test_executor test_baseline_plugins test_distributed_core)
+            test_exploration_plugins test_executor test_baseline_plugins test_distributed_core test_memory_tuning)
     catkin_add_gtest(${t} test/${t}.cpp)
     add_dependencies(acslam_unit_tests ${t})
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})

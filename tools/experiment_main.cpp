@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "acslam/errors.h"
+#include "acslam/memory_tuning.h"
 #include "acslam/ros/experiment_launcher.h"
 #include "acslam/sim/world.h"
 
@@ -82,6 +83,7 @@ acslam::ExperimentRequest parse(const std::vector<std::string>& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  acslam::keepFreedMemory();
   cv::setNumThreads(0);
   try {
     const auto rq = parse(std::vector<std::string>(argv + 1, argv + argc));

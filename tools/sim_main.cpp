@@ -21,6 +21,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "acslam/errors.h"
+#include "acslam/memory_tuning.h"
 #include "acslam/report.h"
 #include "acslam/map_tools.h"
 #include "acslam/metrics/oracle.h"
@@ -827,6 +828,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  acslam::keepFreedMemory();  // the SLAM and simulator benchmarks measure what the experiments run
   // One thread: the benchmarks measure one core, and OpenCV's worker pool only adds overhead
   // on 160 x 120 images.
   cv::setNumThreads(0);

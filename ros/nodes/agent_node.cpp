@@ -40,6 +40,7 @@
 #include "acslam/GoalRecord.h"
 #include "acslam/SlamGraph.h"
 #include "acslam/errors.h"
+#include "acslam/memory_tuning.h"
 #include "acslam/experiment/runner.h"
 #include "acslam/ros/conversions.h"
 #include "acslam/ros/distributed.h"
@@ -549,6 +550,7 @@ class Agent {
 }  // namespace
 
 int main(int argc, char** argv) {
+  acslam::keepFreedMemory();
   ros::init(argc, argv, "agent");
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // log lines reach a piped terminal as they happen
   ros::NodeHandle nh, pnh("~");

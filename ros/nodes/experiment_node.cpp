@@ -22,6 +22,7 @@
 
 #include "acslam/errors.h"
 #include "acslam/fs_utils.h"
+#include "acslam/memory_tuning.h"
 #include "acslam/report.h"
 #include "acslam/ros/experiment_launcher.h"
 #include "acslam/ros/experiment_visualizer.h"
@@ -32,6 +33,7 @@ int run(ros::NodeHandle& pnh, ros::Publisher& summary);
 }
 
 int main(int argc, char** argv) {
+  acslam::keepFreedMemory();
   ros::init(argc, argv, "experiment");
   ros::NodeHandle pnh("~");
   ros::Publisher summary = pnh.advertise<std_msgs::String>("summary", 1, true);
