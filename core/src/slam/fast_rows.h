@@ -27,10 +27,10 @@ inline typename O::V bestArcMin(const typename O::V* e) {
 
 // Rows 3 .. rows - 4 of image, whose width is at least O::N + 6: the scores of the corners
 // (cv::FAST's: the largest threshold at which the pixel stays a corner, minus 1) into score
-// (rows x cols, zero elsewhere) and their indices y * cols + x, in row order, into corners.
-// ofs: the 16 circle offsets in the image's step, in order around the circle.
+// (rows x cols, zero elsewhere). ofs: the 16 circle offsets in the image's step, in order
+// around the circle.
 template <class O>
-void detect(const cv::Mat& image, int threshold, const int* ofs, uint8_t* score, std::vector<int>* corners) {
+void detect(const cv::Mat& image, int threshold, const int* ofs, uint8_t* score) {
   using V = typename O::V;
   constexpr int N = O::N;
   const int rows = image.rows, cols = image.cols;
@@ -60,13 +60,32 @@ void detect(const cv::Mat& image, int threshold, const int* ofs, uint8_t* score,
       // a corner when its best arc lies beyond the threshold; its score is that distance minus 1
       const V best = O::max(bestArcMin<O>(up), bestArcMin<O>(down));
       const V corner = O::xor_(O::cmpeq(O::subs(best, t), zero), ones);
-      uint32_t mask = O::movemask(corner) & (O::kAll << (done - x));
-      if (!mask) continue;
-      O::store(srow + x, O::and_(O::subs(best, one), corner));
+      O::store(srow + x, O::and_(O::subs(best, one), corner));  // lanes done before: the same values
+    }
+  }
+}
+
+// The non-maximum suppression over score (rows x cols, width at least O::N + 6): the pixels of
+// rows 3 .. rows - 4 whose score exceeds all 8 neighbours' (so never one of score 0), as
+// keypoints in row order (size 7, response = score).
+template <class O>
+void suppress(const uint8_t* score, int rows, int cols, std::vector<cv::KeyPoint>* keypoints) {
+  using V = typename O::V;
+  constexpr int N = O::N;
+  const V zero = O::set1(0), ones = O::set1(255);
+  for (int y = 3; y < rows - 3; ++y) {
+    const uint8_t* b = score + static_cast<std::size_t>(y) * cols;
+    const uint8_t *a = b - cols, *c = b + cols;
+    for (int done = 3, x = 3; done < cols - 3; done = x + N) {
+      x = std::min(done, cols - 3 - N);
+      const V s = O::load(b + x);
+      const V m = O::max(O::max(O::max(O::load(a + x - 1), O::load(a + x)), O::max(O::load(a + x + 1), O::load(b + x - 1))),
+                         O::max(O::max(O::load(b + x + 1), O::load(c + x - 1)), O::max(O::load(c + x), O::load(c + x + 1))));
+      uint32_t mask = O::movemask(O::xor_(O::cmpeq(O::subs(s, m), zero), ones)) & (O::kAll << (done - x));
       while (mask) {
         const int i = __builtin_ctz(mask);
         mask &= mask - 1;
-        corners->push_back(y * cols + x + i);
+        keypoints->emplace_back(static_cast<float>(x + i), static_cast<float>(y), 7.f, -1.f, static_cast<float>(b[x + i]));
       }
     }
   }

@@ -1,4 +1,4 @@
-// detectFastCorners' rows with AVX2, 32 pixels at a time; CMakeLists.txt compiles this file alone
+// detectFastCorners' rows and suppression with AVX2, 32 pixels at a time; CMakeLists.txt compiles this file alone
 // with -mavx2 and orb_features.cpp calls it only where the CPU has AVX2.
 #include <immintrin.h>
 
@@ -24,8 +24,10 @@ struct Avx2 {
 };
 }  // namespace
 
-void detectFastRowsAvx2(const cv::Mat& image, int threshold, const int* ofs, uint8_t* score, std::vector<int>* corners) {
-  fast_rows::detect<Avx2>(image, threshold, ofs, score, corners);
+void detectFastRowsAvx2(const cv::Mat& image, int threshold, const int* ofs, uint8_t* score,
+                        std::vector<cv::KeyPoint>* keypoints) {
+  fast_rows::detect<Avx2>(image, threshold, ofs, score);
+  fast_rows::suppress<Avx2>(score, image.rows, image.cols, keypoints);
 }
 
 }  // namespace acslam

@@ -89,7 +89,8 @@ struct Sse2 {
 }  // namespace
 
 #if defined(ACSLAM_FAST_AVX2)
-void detectFastRowsAvx2(const cv::Mat& image, int threshold, const int* ofs, uint8_t* score, std::vector<int>* corners);
+void detectFastRowsAvx2(const cv::Mat& image, int threshold, const int* ofs, uint8_t* score,
+                        std::vector<cv::KeyPoint>* keypoints);
 #endif
 
 bool fastSimdAvailable(FastSimd simd) {
@@ -126,30 +127,32 @@ void detectFastCorners(const cv::Mat& image, int threshold, std::vector<cv::KeyP
 
   // scores of the corners, 0 elsewhere (the suppression compares with all 8 neighbours)
   std::vector<uint8_t> score(static_cast<std::size_t>(rows) * cols, 0);
-  std::vector<int> corners;  // y * cols + x, in row order
   if (simd == FastSimd::Auto) {
     static const bool avx2 = fastSimdAvailable(FastSimd::Avx2);
     simd = avx2 && cols >= 32 + 6 ? FastSimd::Avx2 : fastSimdAvailable(FastSimd::Sse2) ? FastSimd::Sse2 : FastSimd::Scalar;
   }
   const int lanes = simd == FastSimd::Avx2 ? 32 : simd == FastSimd::Sse2 ? 16 : 0;
   if (lanes && cols < lanes + 6) simd = FastSimd::Scalar;  // too narrow for one vector and its circles
+  keypoints->reserve(512);
 #if defined(ACSLAM_FAST_AVX2)
-  if (simd == FastSimd::Avx2) detectFastRowsAvx2(image, threshold, ofs, score.data(), &corners);
+  if (simd == FastSimd::Avx2) detectFastRowsAvx2(image, threshold, ofs, score.data(), keypoints);
 #endif
 #if defined(__SSE2__)
-  if (simd == FastSimd::Sse2) fast_rows::detect<Sse2>(image, threshold, ofs, score.data(), &corners);
+  if (simd == FastSimd::Sse2) {
+    fast_rows::detect<Sse2>(image, threshold, ofs, score.data());
+    fast_rows::suppress<Sse2>(score.data(), rows, cols, keypoints);
+  }
 #endif
-  if (simd == FastSimd::Scalar)
-    for (int y = 3; y < rows - 3; ++y) {
-      const uint8_t* row = image.ptr<uint8_t>(y);
-      for (int x = 3; x < cols - 3; ++x)
-        if (const int type = cornerType(row + x, ofs, threshold)) {
-          score[static_cast<std::size_t>(y) * cols + x] =
-              static_cast<uint8_t>(cornerScore(row + x, ofs, threshold, type == 1));
-          corners.push_back(y * cols + x);
-        }
-    }
-
+  if (simd != FastSimd::Scalar) return;
+  std::vector<int> corners;  // y * cols + x, in row order
+  for (int y = 3; y < rows - 3; ++y) {
+    const uint8_t* row = image.ptr<uint8_t>(y);
+    for (int x = 3; x < cols - 3; ++x)
+      if (const int type = cornerType(row + x, ofs, threshold)) {
+        score[static_cast<std::size_t>(y) * cols + x] = static_cast<uint8_t>(cornerScore(row + x, ofs, threshold, type == 1));
+        corners.push_back(y * cols + x);
+      }
+  }
   for (const int id : corners) {
     const int s = score[id];
     const uint8_t* a = &score[id - cols];
