@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "acslam/sim/simulator.h"
@@ -130,14 +131,21 @@ TEST(OrbFeatures, SameAsOpenCvOrb) {
   for (const char* w : {"house.yaml", "warehouse.yaml"})
     for (const auto& f : renderedFrames(w)) images.push_back(f);
   images.push_back(images[0](cv::Rect(3, 4, 150, 110)));
+  // frames of an experiment (mexp, house, seed 2) where a first version's descriptors differed
+  // in one bit: it rotated the test points with cos and sin in double, OpenCV in float
+  for (const char* f : {"mexp_house_seed2_frame2601.png", "mexp_house_seed2_frame2767.png", "mexp_house_seed2_frame5688.png"}) {
+    const cv::Mat m = cv::imread(sourceDir() + "/test/fixtures/orb/" + f, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(m.empty()) << f;
+    images.push_back(m);
+  }
   struct P {
     int features;
     float scale;
     int levels, edge, patch, fast;
   };
-  // the experiments' parameters first, then more levels than fit, few and coarse levels, a
-  // border set by the patch instead of the edge threshold, a large patch
-  for (const P p : {P{400, 1.2f, 4, 15, 15, 12}, P{500, 1.2f, 8, 15, 15, 20}, P{1000, 1.5f, 3, 19, 19, 7},
+  // the experiments' parameters and OrbParams' defaults first, then more levels than fit, few and
+  // coarse levels, a border set by the patch instead of the edge threshold, a large patch
+  for (const P p : {P{300, 1.2f, 4, 15, 15, 12}, P{400, 1.2f, 4, 15, 15, 12}, P{500, 1.2f, 8, 15, 15, 20}, P{1000, 1.5f, 3, 19, 19, 7},
                     P{150, 1.3f, 1, 5, 15, 12}, P{300, 1.2f, 4, 31, 25, 10}}) {
     const auto cv_orb = cv::ORB::create(p.features, p.scale, p.levels, p.edge, 0, 2, cv::ORB::HARRIS_SCORE, p.patch, p.fast);
     const OrbFeatures ours(p.features, p.scale, p.levels, p.edge, p.patch, p.fast);

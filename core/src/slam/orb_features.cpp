@@ -174,6 +174,35 @@ float harrisResponse(const cv::Mat& img, int x, int y) {
   const float scale_sq_sq = scale * scale * scale * scale;
   const float k = 0.04f;
   int a = 0, b = 0, c = 0;
+#if defined(__SSE2__)
+  // the same integer sums, 7 pixels of a block row at a time (the 8th lane masked off; its
+  // loads stay inside the pyramid buffer, whose border exceeds a column)
+  const uint8_t* top = img.ptr<uint8_t>(y - r) + x - r;
+  const __m128i zero = _mm_setzero_si128(), keep7 = _mm_setr_epi16(-1, -1, -1, -1, -1, -1, -1, 0);
+  auto row = [&](int i, int dx) {
+    return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(top + i * step + dx)), zero);
+  };
+  __m128i lm = row(-1, -1), cm = row(-1, 0), rm = row(-1, 1), l0 = row(0, -1), r0 = row(0, 1);
+  __m128i sa = zero, sb = zero, sc = zero;
+  for (int i = 0; i < kBlock; ++i) {
+    const __m128i lp = row(i + 1, -1), cp = row(i + 1, 0), rp = row(i + 1, 1);
+    __m128i ix = _mm_add_epi16(_mm_slli_epi16(_mm_sub_epi16(r0, l0), 1), _mm_add_epi16(_mm_sub_epi16(rm, lm), _mm_sub_epi16(rp, lp)));
+    __m128i iy = _mm_add_epi16(_mm_slli_epi16(_mm_sub_epi16(cp, cm), 1), _mm_add_epi16(_mm_sub_epi16(lp, lm), _mm_sub_epi16(rp, rm)));
+    ix = _mm_and_si128(ix, keep7);
+    iy = _mm_and_si128(iy, keep7);
+    sa = _mm_add_epi32(sa, _mm_madd_epi16(ix, ix));
+    sb = _mm_add_epi32(sb, _mm_madd_epi16(iy, iy));
+    sc = _mm_add_epi32(sc, _mm_madd_epi16(ix, iy));
+    lm = l0, cm = row(i, 0), rm = r0, l0 = lp, r0 = rp;
+  }
+  alignas(16) int32_t la[4], lb[4], lc[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(la), sa);
+  _mm_store_si128(reinterpret_cast<__m128i*>(lb), sb);
+  _mm_store_si128(reinterpret_cast<__m128i*>(lc), sc);
+  a = la[0] + la[1] + la[2] + la[3];
+  b = lb[0] + lb[1] + lb[2] + lb[3];
+  c = lc[0] + lc[1] + lc[2] + lc[3];
+#else
   for (int i = 0; i < kBlock; ++i) {
     const uint8_t* ptr = img.ptr<uint8_t>(y - r + i) + x - r;
     for (int j = 0; j < kBlock; ++j, ++ptr) {
@@ -184,6 +213,7 @@ float harrisResponse(const cv::Mat& img, int x, int y) {
       c += ix * iy;
     }
   }
+#endif
   return ((float)a * b - (float)c * c - k * ((float)a + b) * ((float)a + b)) * scale_sq_sq;
 }
 
@@ -192,6 +222,32 @@ float centroidAngle(const cv::Mat& img, int x, int y, const std::vector<int>& um
   const uint8_t* center = img.ptr<uint8_t>(y) + x;
   const int step = static_cast<int>(img.step);
   int m01 = 0, m10 = 0;
+#if defined(__SSE2__)
+  if (half <= 7) {
+    // the same integer sums, a patch row of up to 15 pixels at a time: the 16 bytes from u = -7
+    // (loads inside the pyramid buffer, whose border exceeds the patch), lanes past the row's
+    // half-width masked off; weights u and v for the two moments
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i u_lo = _mm_setr_epi16(-7, -6, -5, -4, -3, -2, -1, 0), u_hi = _mm_setr_epi16(1, 2, 3, 4, 5, 6, 7, 8);
+    __m128i s10 = zero, s01 = zero;
+    for (int v = -half; v <= half; ++v) {
+      const int d = umax[std::abs(v)];
+      const __m128i px = _mm_loadu_si128(reinterpret_cast<const __m128i*>(center + v * step - 7));
+      // lanes u in [-d, d]: u_lo >= -d and u_hi <= d
+      const __m128i lo = _mm_and_si128(_mm_unpacklo_epi8(px, zero), _mm_cmpgt_epi16(u_lo, _mm_set1_epi16(static_cast<short>(-d - 1))));
+      const __m128i hi = _mm_and_si128(_mm_unpackhi_epi8(px, zero), _mm_cmplt_epi16(u_hi, _mm_set1_epi16(static_cast<short>(d + 1))));
+      s10 = _mm_add_epi32(s10, _mm_add_epi32(_mm_madd_epi16(lo, u_lo), _mm_madd_epi16(hi, u_hi)));
+      const __m128i vv = _mm_set1_epi16(static_cast<short>(v));
+      s01 = _mm_add_epi32(s01, _mm_add_epi32(_mm_madd_epi16(lo, vv), _mm_madd_epi16(hi, vv)));
+    }
+    alignas(16) int32_t l10[4], l01[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(l10), s10);
+    _mm_store_si128(reinterpret_cast<__m128i*>(l01), s01);
+    m10 = l10[0] + l10[1] + l10[2] + l10[3];
+    m01 = l01[0] + l01[1] + l01[2] + l01[3];
+    return cv::fastAtan2(static_cast<float>(m01), static_cast<float>(m10));
+  }
+#endif
   for (int u = -half; u <= half; ++u) m10 += u * center[u];
   for (int v = 1; v <= half; ++v) {
     int v_sum = 0;
@@ -343,7 +399,7 @@ void OrbFeatures::detectAndCompute(const cv::Mat& gray, std::vector<cv::KeyPoint
     const cv::Rect& r = level[k.octave];
     const float s = 1.f / scale[k.octave];
     const float angle = k.angle * static_cast<float>(CV_PI / 180.f);
-    const float a = static_cast<float>(std::cos(static_cast<double>(angle))), b = static_cast<float>(std::sin(static_cast<double>(angle)));
+    const float a = std::cos(angle), b = std::sin(angle);  // float cos and sin, as OpenCV's cos(float)
     const uint8_t* center = pyramid.ptr<uint8_t>(cvRound(k.pt.y * s) + r.y) + cvRound(k.pt.x * s) + r.x;
     // the rotated test points, rounded to pixels (float products and differences as OpenCV's;
     // the SSE conversion rounds to nearest even, as cvRound)
