@@ -37,8 +37,25 @@ Use holdTwentyMegabytes() {
 
 }  // namespace
 
-TEST(MemoryTuning, KeepFreedMemoryServesLargeBlocksFromTheHeapAndKeepsThem) {
+TEST(MemoryTuning, KeepFreedMemoryTakesEffectWithGlibc) {
+  // (a first version tested __GLIBC__ before any C library header defined it, and did nothing)
 #if defined(__GLIBC__)
+  const pid_t child = fork();  // in a child: the next test needs this process's defaults
+  ASSERT_GE(child, 0);
+  if (child == 0) _exit(acslam::keepFreedMemory() ? 0 : 1);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "keepFreedMemory() returned false";
+#else
+  EXPECT_FALSE(acslam::keepFreedMemory());
+#endif
+}
+
+TEST(MemoryTuning, KeepFreedMemoryServesLargeBlocksFromTheHeapAndKeepsThem) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's allocator stands in for glibc's malloc, which is what this checks";
+#elif defined(__GLIBC__)
   // control, in a child with glibc's defaults: the block is a fresh mapping
   const pid_t child = fork();
   ASSERT_GE(child, 0);
