@@ -14,7 +14,7 @@
 
 namespace {
 
-#if defined(__GLIBC__)
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 // bytes in fresh mappings while a 20 MB block is held, and the heap's size after it is freed
 struct Use {
   std::size_t mapped_while_held, mapped_before, heap_held, heap_after;
