@@ -39,7 +39,9 @@ Use holdTwentyMegabytes() {
 
 TEST(MemoryTuning, KeepFreedMemoryTakesEffectWithGlibc) {
   // (a first version tested __GLIBC__ before any C library header defined it, and did nothing)
-#if defined(__GLIBC__)
+#if defined(__SANITIZE_ADDRESS__)
+  EXPECT_FALSE(acslam::keepFreedMemory()) << "AddressSanitizer's mallopt takes none of glibc's settings";
+#elif defined(__GLIBC__)
   const pid_t child = fork();  // in a child: the next test needs this process's defaults
   ASSERT_GE(child, 0);
   if (child == 0) _exit(acslam::keepFreedMemory() ? 0 : 1);
