@@ -182,7 +182,7 @@ float harrisResponse(const cv::Mat& img, int x, int y) {
   auto row = [&](int i, int dx) {
     return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(top + i * step + dx)), zero);
   };
-  __m128i lm = row(-1, -1), cm = row(-1, 0), rm = row(-1, 1), l0 = row(0, -1), r0 = row(0, 1);
+  __m128i lm = row(-1, -1), cm = row(-1, 0), rm = row(-1, 1), l0 = row(0, -1), c0 = row(0, 0), r0 = row(0, 1);
   __m128i sa = zero, sb = zero, sc = zero;
   for (int i = 0; i < kBlock; ++i) {
     const __m128i lp = row(i + 1, -1), cp = row(i + 1, 0), rp = row(i + 1, 1);
@@ -193,7 +193,7 @@ float harrisResponse(const cv::Mat& img, int x, int y) {
     sa = _mm_add_epi32(sa, _mm_madd_epi16(ix, ix));
     sb = _mm_add_epi32(sb, _mm_madd_epi16(iy, iy));
     sc = _mm_add_epi32(sc, _mm_madd_epi16(ix, iy));
-    lm = l0, cm = row(i, 0), rm = r0, l0 = lp, r0 = rp;
+    lm = l0, cm = c0, rm = r0, l0 = lp, c0 = cp, r0 = rp;
   }
   alignas(16) int32_t la[4], lb[4], lc[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(la), sa);

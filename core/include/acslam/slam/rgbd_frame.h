@@ -30,7 +30,7 @@ struct OrbParams {
   int edge_threshold = 15;  // small images: 15 px patches instead of ORB's 31
   int patch_size = 15;
   int fast_threshold = 12;
-  // cv::ORB itself instead of OrbFeatures (the same features, bit for bit, at about 1.7 times the
+  // cv::ORB itself instead of OrbFeatures (the same features, bit for bit, at about twice the
   // time on 160x120 images); patch_size 31 always uses cv::ORB (its learned test pattern)
   bool opencv = false;
 };
