@@ -304,6 +304,80 @@ TEST(OpenCv, SameMapReusesTheResultChangedMapIsDetectedAgain) {
   }
 }
 
+// detectOnMap runs on the box of the free and occupied cells grown by a few cells: the same
+// frontiers (cells, order, points) as the whole grid, on partial maps of both shared maps with
+// their unknown border, maps whose known cells touch the grid's edge, random grids with every
+// kind of value (unknown -1 and below, the band between free and occupied), and parameters
+// that reach further (obstacle margin 6, min_radius, split_length).
+TEST(OpenCv, CropToTheKnownCellsGivesTheWholeGridsFrontiers) {
+  const auto same = [](const Frontiers& a, const Frontiers& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].point.x != b[i].point.x || a[i].point.y != b[i].point.y || a[i].size != b[i].size ||
+          a[i].centroid.x != b[i].centroid.x || a[i].centroid.y != b[i].centroid.y || a[i].cells.size() != b[i].cells.size())
+        return false;
+      for (std::size_t k = 0; k < a[i].cells.size(); ++k)
+        if (a[i].cells[k].x != b[i].cells[k].x || a[i].cells[k].y != b[i].cells[k].y) return false;
+    }
+    return true;
+  };
+  std::vector<GridMap> maps;
+  for (const std::string& file : {houseMap(), warehouseMap()}) {
+    ASSERT_TRUE(fileExists(file)) << "missing shared map " << file;
+    const GridMap truth = loadMap(file);
+    Point2D start{0.0, 0.0};
+    Cell sc;
+    ASSERT_TRUE(truth.worldToCell(start, &sc));
+    if (truth.at(sc) != 0)  // the first free cell from the centre
+      for (int i = 0; i < truth.width() * truth.height(); ++i)
+        if (truth.data()[static_cast<std::size_t>(i)] == 0) {
+          start = truth.cellCenter(i % truth.width(), i / truth.width());
+          break;
+        }
+    for (double r : {1.5, 3.0, 6.0, 100.0}) maps.push_back(revealFrom(truth, start, r));
+  }
+  std::mt19937 rng(11);
+  for (int k = 0; k < 40; ++k) {
+    const int w = 3 + static_cast<int>(rng() % 60), h = 3 + static_cast<int>(rng() % 60);
+    GridMap m(w, h, 0.05, {0.0, 0.0, 0.0});
+    std::fill(m.data().begin(), m.data().end(), int8_t{-1});
+    // a blob of known cells somewhere (against an edge in a third of the grids)
+    const int bw = 1 + static_cast<int>(rng() % w), bh = 1 + static_cast<int>(rng() % h);
+    const int bx = k % 3 == 0 ? 0 : static_cast<int>(rng() % (w - bw + 1));
+    const int by = k % 3 == 1 ? h - bh : static_cast<int>(rng() % (h - bh + 1));
+    for (int y = by; y < by + bh; ++y)
+      for (int x = bx; x < bx + bw; ++x) {
+        const unsigned r = rng() % 20;
+        m.set(x, y, r < 11 ? 0 : r < 14 ? 100 : r < 16 ? -1 : r < 17 ? -7 : r < 18 ? 40 : r < 19 ? 20 : 70);
+      }
+    maps.push_back(std::move(m));
+  }
+  GridMap empty(30, 20, 0.05, {0.0, 0.0, 0.0});
+  std::fill(empty.data().begin(), empty.data().end(), int8_t{-1});
+  maps.push_back(empty);
+  const std::vector<std::vector<std::pair<std::string, ParamValue>>> settings = {
+      {}, {{"obstacle_margin", int64_t{0}}}, {{"obstacle_margin", int64_t{6}}},
+      {{"min_radius", 0.3}}, {{"split_length", 1.5}}, {{"canny_low", 10.0}, {"canny_high", 30.0}}};
+  int with_frontiers = 0, cropped = 0;
+  for (const auto& set : settings) {
+    const auto d = make<OpenCvFrontierDetector>("acslam::OpenCvFrontierDetector", "acslam::FrontierDetector", set);
+    for (std::size_t i = 0; i < maps.size(); ++i) {
+      const Frontiers whole = d->detectWholeGrid(maps[i]);
+      ASSERT_TRUE(same(d->detectOnMap(maps[i]), whole)) << "map " << i << " of " << maps.size();
+      with_frontiers += !whole.empty();
+    }
+  }
+  for (const GridMap& m : maps) {  // how many grids the crop cuts (those of the runs have a border)
+    int lo = m.width(), hi = -1;
+    for (int y = 0; y < m.height(); ++y)
+      for (int x = 0; x < m.width(); ++x)
+        if (m.at(x, y) >= 0 && m.at(x, y) != 40) lo = std::min(lo, x), hi = std::max(hi, x);
+    cropped += hi >= 0 && (lo > 4 || hi < m.width() - 5);
+  }
+  EXPECT_GT(with_frontiers, static_cast<int>(settings.size() * maps.size()) / 2);
+  EXPECT_GT(cropped, static_cast<int>(maps.size()) / 3);
+}
+
 namespace {
 
 // splitFrontierCells as it was, with a std::map index: the reference for the dense index.

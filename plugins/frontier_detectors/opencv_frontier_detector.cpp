@@ -77,16 +77,62 @@ bool OpenCvFrontierDetector::enclosingRadiusAbove(const std::vector<cv::Point>& 
   return r > r_min;
 }
 
-Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const {
-  const int w = map.width(), h = map.height();
-  if (w < 3 || h < 3) return {};
-  // Grid row y is image row y (no flip needed: the result goes back to grid cells).
+Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const { return computeIn(map, true); }
+
+Frontiers OpenCvFrontierDetector::detectWholeGrid(const GridMap& map) const { return computeIn(map, false); }
+
+// The image of a grid is 205 wherever a cell is neither free nor occupied, and every step below
+// is local (Canny's 3 x 3 Sobel and suppression, dilations, contours of the frontier cells,
+// which are free) and translation invariant on integer cells. So the steps run on the bounding
+// box of the free and occupied cells grown by kCropMargin cells (clipped to the grid): outside
+// it the whole grid's image is uniform 205, with no gradient, edge or frontier within two cells
+// of the box's border, and Canny's replicated border and findContours' zeroed border fall on
+// the same uniform values. Contours and cells go back to grid coordinates before anything
+// reads their position (the min_radius test's float circle among them). The grids of a run
+// keep a border of about 40 unknown cells on each side: a third of the cells.
+Frontiers OpenCvFrontierDetector::computeIn(const GridMap& map, bool crop) const {
+  constexpr int kCropMargin = 4;
+  const int W = map.width(), H = map.height();
+  if (W < 3 || H < 3) return {};
+  int x0 = 0, y0 = 0, x1 = W - 1, y1 = H - 1;
+  if (crop) {
+    x0 = W;
+    y0 = H;
+    x1 = -1;
+    y1 = -1;
+    for (int y = 0; y < H; ++y) {
+      const int8_t* row = map.data().data() + static_cast<std::size_t>(y) * W;
+      int first = -1, last = -1;
+      for (int x = 0; x < W; ++x)
+        if (thr_.isFree(row[x]) || thr_.isOccupied(row[x])) {
+          first = x;
+          break;
+        }
+      if (first < 0) continue;
+      for (int x = W - 1; x >= first; --x)
+        if (thr_.isFree(row[x]) || thr_.isOccupied(row[x])) {
+          last = x;
+          break;
+        }
+      x0 = std::min(x0, first);
+      x1 = std::max(x1, last);
+      y0 = std::min(y0, y);
+      y1 = y;
+    }
+    if (x1 < 0) return {};  // no free cell: no frontier cell
+    x0 = std::max(0, x0 - kCropMargin);
+    y0 = std::max(0, y0 - kCropMargin);
+    x1 = std::min(W - 1, x1 + kCropMargin);
+    y1 = std::min(H - 1, y1 + kCropMargin);
+  }
+  const int w = x1 - x0 + 1, h = y1 - y0 + 1;  // at least min(W, 5) and min(H, 5): >= 3
+  // Image row y is grid row y0 + y (no flip needed: the result goes back to grid cells).
   cv::Mat img(h, w, CV_8UC1), obstacles(h, w, CV_8UC1);
   for (int y = 0; y < h; ++y) {
     unsigned char* ir = img.ptr<unsigned char>(y);
     unsigned char* orow = obstacles.ptr<unsigned char>(y);
     for (int x = 0; x < w; ++x) {
-      const int8_t v = map.at(x, y);
+      const int8_t v = map.at(x0 + x, y0 + y);
       const bool occ = thr_.isOccupied(v);
       ir[x] = occ ? 0 : (thr_.isFree(v) ? 255 : 205);
       orow[x] = occ ? 255 : 0;
@@ -109,7 +155,7 @@ Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const {
     const unsigned char* er = near_edge.ptr<unsigned char>(y);
     unsigned char* mr = mask.ptr<unsigned char>(y);
     for (int x = 0; x < w; ++x)
-      if (er[x] && isFrontierCell(map, x, y, thr_)) mr[x] = 255;
+      if (er[x] && isFrontierCell(map, x0 + x, y0 + y, thr_)) mr[x] = 255;
   }
   // Group with external contours of the (slightly thickened) frontier mask.
   cv::Mat thick;
@@ -124,12 +170,15 @@ Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const {
     const unsigned char* mr = mask.ptr<unsigned char>(y);
     const int* lr = labels.ptr<int>(y);
     for (int x = 0; x < w; ++x)
-      if (mr[x] && lr[x] > 0) groups[static_cast<std::size_t>(lr[x] - 1)].push_back({x, y});
+      if (mr[x] && lr[x] > 0) groups[static_cast<std::size_t>(lr[x] - 1)].push_back({x0 + x, y0 + y});
   }
   Frontiers out;
   for (std::size_t i = 0; i < groups.size(); ++i) {
     if (groups[i].empty()) continue;
-    if (min_radius_ > 0 && !enclosingRadiusAbove(contours[i], min_radius_)) continue;
+    if (min_radius_ > 0) {
+      for (cv::Point& p : contours[i]) p += cv::Point(x0, y0);
+      if (!enclosingRadiusAbove(contours[i], min_radius_)) continue;
+    }
     if (split_length_ > 0) {
       const int steps = static_cast<int>(std::lround(0.5 * split_length_ / map.resolution()));
       for (auto& piece : splitFrontierCells(groups[i], steps)) out.push_back(makeFrontier(map, std::move(piece), id()));

@@ -25,6 +25,9 @@ class OpenCvFrontierDetector : public FrontierDetector {
   // cv::minEnclosingCircle(pts) has a radius > r_min (the min_radius test), decided from the
   // bounding box where it can be and by computing the circle only where it cannot.
   static bool enclosingRadiusAbove(const std::vector<cv::Point>& pts, double r_min);
+  // The algorithm on every cell of the grid, without detectOnMap's crop to the box of the
+  // known cells (the same frontiers; the reference of the crop's test). Not memoised.
+  Frontiers detectWholeGrid(const GridMap& map) const;
 
  protected:
   void onInitialize() override;
@@ -37,6 +40,7 @@ class OpenCvFrontierDetector : public FrontierDetector {
   double min_radius_ = 0;
   double split_length_ = 0;
   Frontiers compute(const GridMap& map) const;
+  Frontiers computeIn(const GridMap& map, bool crop) const;
   struct Memo {
     bool valid = false;
     int w = 0, h = 0;
