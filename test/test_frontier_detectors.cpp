@@ -378,6 +378,41 @@ TEST(OpenCv, CropToTheKnownCellsGivesTheWholeGridsFrontiers) {
   EXPECT_GT(cropped, static_cast<int>(maps.size()) / 3);
 }
 
+// The detector's image rows, 16 cells at a time, against the per-cell rule: every byte value,
+// rows of 1 - 70 cells (the tails), the thresholds' whole declared range (1 - 100) and beyond
+// the byte range.
+TEST(OpenCv, ImageRowIsThePerCellRule) {
+  std::mt19937 rng(5);
+  std::vector<int8_t> cells(256);
+  for (int v = 0; v < 256; ++v) cells[static_cast<std::size_t>(v)] = static_cast<int8_t>(v - 128);
+  std::vector<std::pair<int, int>> thresholds = {{25, 65}, {1, 1}, {100, 100}, {1, 100}, {0, 0},
+                                                 {-200, -200}, {300, 300}, {-5, 127}, {128, 128}};
+  for (int k = 0; k < 30; ++k) {
+    const int a = 1 + static_cast<int>(rng() % 100), b = 1 + static_cast<int>(rng() % 100);
+    thresholds.push_back({std::min(a, b), std::max(a, b)});
+  }
+  for (const auto& [fb, of] : thresholds) {
+    OccupancyThresholds thr;
+    thr.free_below = fb;
+    thr.occupied_from = of;
+    for (int n : {1, 15, 16, 17, 31, 70, 256}) {
+      for (int start : {0, 3, 100, 186}) {
+        if (start + n > 256) continue;
+        std::shuffle(cells.begin(), cells.end(), rng);
+        std::vector<unsigned char> img(static_cast<std::size_t>(n), 7), obs(static_cast<std::size_t>(n), 7);
+        OpenCvFrontierDetector::imageRow(cells.data() + start, n, thr, img.data(), obs.data());
+        for (int x = 0; x < n; ++x) {
+          const int8_t v = cells[static_cast<std::size_t>(start + x)];
+          const bool occ = thr.isOccupied(v);
+          ASSERT_EQ(img[static_cast<std::size_t>(x)], occ ? 0 : (thr.isFree(v) ? 255 : 205))
+              << "value " << int{v} << " thresholds " << fb << "/" << of;
+          ASSERT_EQ(obs[static_cast<std::size_t>(x)], occ ? 255 : 0) << "value " << int{v};
+        }
+      }
+    }
+  }
+}
+
 namespace {
 
 // splitFrontierCells as it was, with a std::map index: the reference for the dense index.

@@ -3,12 +3,83 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <opencv2/imgproc.hpp>
 
 #include "acslam/errors.h"
 #include "acslam/frontier_utils.h"
 
 namespace acslam {
+namespace {
+
+// 16 cells at a time (SSE2, every x86-64; elsewhere cell by cell): the image and obstacle rows
+// of a grid row, as the per-cell rule (occupied 0 / 255, free 255 / 0, anything else 205 / 0).
+#if defined(__SSE2__)
+struct ClassMasks {
+  // v >= occupied_from and 0 <= v < free_below as signed byte compares (thresholds outside
+  // the byte range make the mask all or nothing)
+  int occ_mode, free_mode;  // -1: none, 1: all, 0: compare
+  __m128i occ_gt, free_lt;
+  explicit ClassMasks(const OccupancyThresholds& t) {
+    occ_mode = t.occupied_from > 127 ? -1 : t.occupied_from <= -128 ? 1 : 0;
+    free_mode = t.free_below > 127 ? 1 : t.free_below <= -128 ? -1 : 0;
+    occ_gt = _mm_set1_epi8(static_cast<char>(occ_mode == 0 ? t.occupied_from - 1 : 0));
+    free_lt = _mm_set1_epi8(static_cast<char>(free_mode == 0 ? t.free_below : 0));
+  }
+  __m128i occupied(__m128i v) const {
+    return occ_mode == 0 ? _mm_cmpgt_epi8(v, occ_gt) : _mm_set1_epi8(occ_mode > 0 ? -1 : 0);
+  }
+  __m128i free(__m128i v) const {
+    const __m128i nonneg = _mm_cmpgt_epi8(v, _mm_set1_epi8(-1));
+    const __m128i below = free_mode == 0 ? _mm_cmplt_epi8(v, free_lt) : _mm_set1_epi8(free_mode > 0 ? -1 : 0);
+    return _mm_and_si128(nonneg, below);
+  }
+};
+
+#else
+struct ClassMasks {
+  explicit ClassMasks(const OccupancyThresholds&) {}
+};
+#endif
+
+void classifyRow(const int8_t* src, int n, const OccupancyThresholds& thr, const ClassMasks& cm, unsigned char* img,
+                 unsigned char* obstacles) {
+  int x = 0;
+#if defined(__SSE2__)
+  const __m128i v205 = _mm_set1_epi8(static_cast<char>(205));
+  for (; x + 16 <= n; x += 16) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + x));
+    const __m128i occ = cm.occupied(v), fr = _mm_andnot_si128(occ, cm.free(v));
+    // occupied 0, free 255, else 205
+    const __m128i im = _mm_or_si128(fr, _mm_andnot_si128(_mm_or_si128(occ, fr), v205));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(img + x), im);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(obstacles + x), occ);
+  }
+#else
+  (void)cm;
+#endif
+  for (; x < n; ++x) {
+    const bool occ = thr.isOccupied(src[x]);
+    img[x] = occ ? 0 : (thr.isFree(src[x]) ? 255 : 205);
+    obstacles[x] = occ ? 255 : 0;
+  }
+}
+
+// whether the 16 bytes at p are all zero (false without SSE2: the caller then tests each)
+inline bool zero16(const unsigned char* p) {
+#if defined(__SSE2__)
+  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  return _mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())) == 0xffff;
+#else
+  (void)p;
+  return false;
+#endif
+}
+
+}  // namespace
 
 void OpenCvFrontierDetector::onInitialize() {
   {
@@ -79,6 +150,11 @@ bool OpenCvFrontierDetector::enclosingRadiusAbove(const std::vector<cv::Point>& 
 
 Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const { return computeIn(map, true); }
 
+void OpenCvFrontierDetector::imageRow(const int8_t* cells, int n, const OccupancyThresholds& thr, unsigned char* image,
+                                      unsigned char* obstacles) {
+  classifyRow(cells, n, thr, ClassMasks(thr), image, obstacles);
+}
+
 Frontiers OpenCvFrontierDetector::detectWholeGrid(const GridMap& map) const { return computeIn(map, false); }
 
 // The image of a grid is 205 wherever a cell is neither free nor occupied, and every step below
@@ -128,16 +204,10 @@ Frontiers OpenCvFrontierDetector::computeIn(const GridMap& map, bool crop) const
   const int w = x1 - x0 + 1, h = y1 - y0 + 1;  // at least min(W, 5) and min(H, 5): >= 3
   // Image row y is grid row y0 + y (no flip needed: the result goes back to grid cells).
   cv::Mat img(h, w, CV_8UC1), obstacles(h, w, CV_8UC1);
-  for (int y = 0; y < h; ++y) {
-    unsigned char* ir = img.ptr<unsigned char>(y);
-    unsigned char* orow = obstacles.ptr<unsigned char>(y);
-    for (int x = 0; x < w; ++x) {
-      const int8_t v = map.at(x0 + x, y0 + y);
-      const bool occ = thr_.isOccupied(v);
-      ir[x] = occ ? 0 : (thr_.isFree(v) ? 255 : 205);
-      orow[x] = occ ? 255 : 0;
-    }
-  }
+  const ClassMasks cm(thr_);
+  for (int y = 0; y < h; ++y)
+    classifyRow(map.data().data() + map.index(x0, y0 + y), w, thr_, cm, img.ptr<unsigned char>(y),
+                obstacles.ptr<unsigned char>(y));
   cv::Mat edges;
   cv::Canny(img, edges, canny_low_, canny_high_);
   // Edges within obstacle_margin of an obstacle are walls, not frontiers.
@@ -154,8 +224,13 @@ Frontiers OpenCvFrontierDetector::computeIn(const GridMap& map, bool crop) const
   for (int y = 0; y < h; ++y) {
     const unsigned char* er = near_edge.ptr<unsigned char>(y);
     unsigned char* mr = mask.ptr<unsigned char>(y);
-    for (int x = 0; x < w; ++x)
+    for (int x = 0; x < w; ++x) {
+      if (x + 16 <= w && zero16(er + x)) {  // most of a row is far from any edge
+        x += 15;
+        continue;
+      }
       if (er[x] && isFrontierCell(map, x0 + x, y0 + y, thr_)) mr[x] = 255;
+    }
   }
   // Group with external contours of the (slightly thickened) frontier mask.
   cv::Mat thick;
@@ -169,8 +244,13 @@ Frontiers OpenCvFrontierDetector::computeIn(const GridMap& map, bool crop) const
   for (int y = 0; y < h; ++y) {
     const unsigned char* mr = mask.ptr<unsigned char>(y);
     const int* lr = labels.ptr<int>(y);
-    for (int x = 0; x < w; ++x)
+    for (int x = 0; x < w; ++x) {
+      if (x + 16 <= w && zero16(mr + x)) {
+        x += 15;
+        continue;
+      }
       if (mr[x] && lr[x] > 0) groups[static_cast<std::size_t>(lr[x] - 1)].push_back({x0 + x, y0 + y});
+    }
   }
   Frontiers out;
   for (std::size_t i = 0; i < groups.size(); ++i) {

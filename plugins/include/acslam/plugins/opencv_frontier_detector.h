@@ -28,6 +28,10 @@ class OpenCvFrontierDetector : public FrontierDetector {
   // The algorithm on every cell of the grid, without detectOnMap's crop to the box of the
   // known cells (the same frontiers; the reference of the crop's test). Not memoised.
   Frontiers detectWholeGrid(const GridMap& map) const;
+  // n cells of a grid row as the detector's image (occupied 0, free 255, anything else 205) and
+  // obstacle mask (occupied 255, else 0), 16 cells at a time where the CPU has SSE2.
+  static void imageRow(const int8_t* cells, int n, const OccupancyThresholds& thr, unsigned char* image,
+                       unsigned char* obstacles);
 
  protected:
   void onInitialize() override;
