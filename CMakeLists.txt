@@ -73,6 +73,7 @@ add_library(acslam_core
   core/src/exploration/executor.cpp
   core/src/exploration/goal_server.cpp
   core/src/exploration/map_measures.cpp
+  core/src/exploration/laser_layer.cpp
   core/src/exploration/path_follower.cpp
   core/src/frontier_pipeline.cpp
   core/src/fs_utils.cpp

@@ -11,6 +11,7 @@
 
 #include "acslam/clearance.h"
 #include "acslam/errors.h"
+#include "acslam/exploration/laser_layer.h"
 #include "acslam/exploration/map_measures.h"
 #include "acslam/map_io.h"
 #include "acslam/plugins/allocators.h"
@@ -489,6 +490,92 @@ void expectClearanceAsOpenCv(const cv::Mat& obstacle, float radius, const std::s
   EXPECT_EQ(wrong, 0) << what << " radius " << radius << ": first at (" << first_x << ", " << first_y << ")";
 }
 }  // namespace
+
+// rasterizeScan against the executor's per-beam loop as it was (d += step per point, each
+// point located with GridMap::worldToCell): random layers (resolutions 0.05 / 0.1 / 0.07 m,
+// rotated origins too), poses inside and outside, scans with returns, no returns (inf, NaN),
+// negative and over-range values, and poses and beams on cell borders (integral quotients,
+// the scalar path of the four-at-a-time one). Every cell of the layer must be the same.
+TEST(LaserLayer, RasterizeScanIsThePerBeamLoop) {
+  auto reference = [](GridMap* layer, const Pose2D& pose, const RangeScan& scan, double range, double step) {
+    const double res = layer->resolution();
+    for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
+      const double r = scan.ranges[k];
+      const bool hit = std::isfinite(r) && r <= scan.range_max && r <= range;
+      const double clear_to = hit ? r - res : std::min(range, scan.range_max);
+      const double a = pose.yaw + scan.angle_min + static_cast<double>(k) * scan.angle_increment;
+      const double c = std::cos(a), sn = std::sin(a);
+      Cell cell;
+      for (double d = 0.0; d < clear_to; d += step)
+        if (layer->worldToCell({pose.x + d * c, pose.y + d * sn}, &cell)) layer->set(cell, 0);
+      if (hit && layer->worldToCell({pose.x + r * c, pose.y + r * sn}, &cell)) layer->set(cell, 1);
+    }
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> scratch;
+  int differing_from_blank = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double res = trial % 3 == 0 ? 0.05 : trial % 3 == 1 ? 0.1 : 0.07;
+    const int w = 20 + static_cast<int>(rng() % 120), h = 20 + static_cast<int>(rng() % 120);
+    const double yaw = trial % 5 == 4 ? u(rng) * 6.28 - 3.14 : 0.0;
+    const bool on_borders = trial % 4 == 1;
+    const Pose2D origin{on_borders ? -2.0 : -u(rng) * w * res, on_borders ? -1.5 : -u(rng) * h * res, yaw};
+    GridMap a(w, h, res, origin, -1);
+    GridMap b = a;
+    Pose2D pose{(u(rng) - 0.5) * w * res * 1.4, (u(rng) - 0.5) * h * res * 1.4, u(rng) * 6.28 - 3.14};
+    RangeScan scan;
+    scan.range_max = trial % 7 == 0 ? 1.0 : 6.0;
+    const int beams = 1 + static_cast<int>(rng() % 360);
+    scan.angle_min = -M_PI;
+    scan.angle_increment = 2 * M_PI / beams;
+    if (on_borders) {  // on a cell corner, beams along the axes and diagonals
+      pose = {0.0, 0.0, 0.0};
+      scan.angle_min = 0.0;
+      scan.angle_increment = M_PI / 4;
+    }
+    for (int k = 0; k < beams; ++k) {
+      const unsigned t = static_cast<unsigned>(rng() % 10);
+      scan.ranges.push_back(t < 6 ? static_cast<float>(u(rng) * 7.0)
+                            : t == 6 ? std::numeric_limits<float>::infinity()
+                            : t == 7 ? std::numeric_limits<float>::quiet_NaN()
+                            : t == 8 ? -0.5f : static_cast<float>(res * static_cast<int>(rng() % 40)));
+    }
+    const double range = trial % 6 == 0 ? 5.0 : 2.5;
+    const double step = 0.5 * res;
+    reference(&a, pose, scan, range, step);
+    rasterizeScan(&b, pose, scan, range, step, 0, 1, &scratch);
+    ASSERT_EQ(a.data(), b.data()) << "trial " << trial;
+    differing_from_blank += a.countUnknown() < a.size();
+  }
+  EXPECT_GT(differing_from_blank, 200);
+  // Poses whose x (or y) floors differently by the inverse's product and by the division (the
+  // scalar path's case): the first point of the beam away from it is the robot's own cell.
+  const GridMap::Locator at = GridMap(10, 10, 0.05).locator();
+  int found = 0;
+  for (int m = 1; m < 4000 && found < 6; ++m)
+    for (int ulps = -2; ulps <= 2 && found < 6; ++ulps) {
+      double v = m * 0.05;
+      for (int k = 0; k < std::abs(ulps); ++k) v = std::nextafter(v, ulps < 0 ? -1e9 : 1e9);
+      if (std::floor(v * at.inv_resolution) == std::floor(v / at.resolution)) continue;
+      ++found;
+      for (const bool along_y : {false, true}) {
+        const Pose2D origin{along_y ? -1.0 : 0.0, along_y ? 0.0 : -1.0, 0.0};
+        GridMap a(static_cast<int>(v / 0.05) + 200, static_cast<int>(v / 0.05) + 200, 0.05, origin, -1);
+        GridMap b = a;
+        const Pose2D pose{along_y ? 0.0 : v, along_y ? v : 0.0, 0.0};
+        RangeScan scan;
+        scan.range_max = 6.0;
+        scan.angle_min = along_y ? M_PI / 2 : 0.0;
+        scan.angle_increment = 0.1;
+        scan.ranges = {std::numeric_limits<float>::infinity()};
+        reference(&a, pose, scan, 2.5, 0.025);
+        rasterizeScan(&b, pose, scan, 2.5, 0.025, 0, 1, &scratch);
+        ASSERT_EQ(a.data(), b.data()) << "x " << v << (along_y ? " (as y)" : "");
+      }
+    }
+  EXPECT_EQ(found, 6);
+}
 
 TEST(Clearance, AsOpenCvsPreciseDistanceTransform) {
   std::mt19937 rng(7);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "acslam/errors.h"
+#include "acslam/exploration/laser_layer.h"
 #include "acslam/exploration/map_measures.h"
 #include "acslam/frontier_pipeline.h"
 
@@ -88,23 +89,9 @@ void Executor::fitLaserLayer(std::size_t i) {
 void Executor::integrateScan(std::size_t i, const Pose2D& pose, const RangeScan& scan) {
   GridMap& layer = laser_layer_[i];
   if (layer.empty()) return;  // before the first map: nothing to plan on yet
-  const double range = params_.laser_layer_range;
-  const double res = layer.resolution(), step = 0.5 * res;
-  const GridMap::Locator at = layer.locator();  // (the stores below would reload the grid's geometry)
-  int8_t* const cells = layer.data().data();
-  const double px = pose.x, py = pose.y;
-  for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
-    const double r = scan.ranges[k];
-    const bool hit = std::isfinite(r) && r <= scan.range_max && r <= range;
-    // clear the cells the beam passed through, short of the cell it hit; last observation wins
-    const double clear_to = hit ? r - res : std::min(range, scan.range_max);
-    const double a = pose.yaw + scan.angle_min + static_cast<double>(k) * scan.angle_increment;
-    const double c = std::cos(a), sn = std::sin(a);
-    Cell cell;
-    for (double d = 0.0; d < clear_to; d += step)
-      if (at.cell({px + d * c, py + d * sn}, &cell)) cells[static_cast<std::size_t>(cell.y) * at.width + cell.x] = kLayerFree;
-    if (hit && at.cell({px + r * c, py + r * sn}, &cell)) cells[static_cast<std::size_t>(cell.y) * at.width + cell.x] = kLayerHit;
-  }
+  // clear the cells each beam passed through, short of the cell it hit; last observation wins
+  rasterizeScan(&layer, pose, scan, params_.laser_layer_range, 0.5 * layer.resolution(), kLayerFree, kLayerHit,
+                &layer_samples_);
 }
 
 void Executor::updatePlanningMaps() {

@@ -190,6 +190,7 @@ class Executor {
   // per robot: the laser layer (-1 not seen, 0 free, 1 hit; last observation wins), a grid
   // with the base map's cells plus a margin of layer_margin_ cells on each side
   std::vector<GridMap> laser_layer_;
+  std::vector<double> layer_samples_;  // integrateScan's scratch
   std::vector<int> layer_margin_;
   std::vector<GridMap> planning_;                          // per robot: ground map + its laser layer
   std::vector<Pose2D> last_scan_pose_;
