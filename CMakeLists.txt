@@ -74,6 +74,7 @@ add_library(acslam_core
   core/src/exploration/goal_server.cpp
   core/src/exploration/map_measures.cpp
   core/src/exploration/laser_layer.cpp
+  core/src/slam/svd3.cpp
   core/src/exploration/path_follower.cpp
   core/src/frontier_pipeline.cpp
   core/src/fs_utils.cpp
@@ -106,8 +107,9 @@ target_compile_options(acslam_sim PRIVATE ${ACSLAM_WARNINGS})
 # also come as AVX2 code (one file built with -mavx2, called where the CPU has AVX2).
 set_source_files_properties(core/src/slam/orb_features.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_sources(acslam_core PRIVATE core/src/slam/fast_rows_avx2.cpp)
-  set_source_files_properties(core/src/slam/fast_rows_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
+  target_sources(acslam_core PRIVATE core/src/slam/fast_rows_avx2.cpp core/src/slam/svd3_avx2.cpp)
+  set_source_files_properties(core/src/slam/fast_rows_avx2.cpp core/src/slam/svd3_avx2.cpp PROPERTIES COMPILE_OPTIONS -mavx2)
+  set_source_files_properties(core/src/slam/svd3.cpp PROPERTIES COMPILE_DEFINITIONS ACSLAM_HAVE_SVD3_AVX2)
   set_source_files_properties(core/src/slam/orb_features.cpp PROPERTIES COMPILE_DEFINITIONS ACSLAM_FAST_AVX2)
 endif()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

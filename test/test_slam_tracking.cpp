@@ -3,15 +3,19 @@
 // recovers. The tracker sees only images, depth and wheel odometry; the truth is for checking.
 // The ORB matchers against OpenCV's brute force and a reference guided search.
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
 
+#include <Eigen/SVD>
+
 #include "acslam/sim/simulator.h"
 #include "acslam/sim/slam_adapters.h"
 #include "acslam/metrics/map_quality.h"
 #include "acslam/slam/agent_slam.h"
+#include "acslam/slam/svd3.h"
 #include "acslam/slam/tracker.h"
 #include "sim_helpers.h"
 
@@ -104,6 +108,136 @@ TEST(PoseEstimation, KabschAndRansacOnAKnownTransform) {
   // too few consistent points: not ok
   std::vector<Eigen::Vector3d> few_s(src.begin() + 30, src.begin() + 40), few_d(dst.begin() + 30, dst.begin() + 40);
   EXPECT_FALSE(estimateRigidRansac(few_s, few_d).ok);
+}
+
+// The four-lane SVD against Eigen::JacobiSVD, bit for bit (U, V, singular values), on the
+// matrices RANSAC fits (correlations of random and near-degenerate point triples) and on hard
+// ones: rank 0 - 2, exact ties, signed zeros, diagonal and permuted, integers, scales from 1e-300
+// to 1e300, lanes of different sweep counts side by side, batches of 1 - 4, a NaN lane.
+TEST(Svd3, FourLanesAreEigensJacobiSvdToTheBit) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_int_distribution<int> small(-2, 2);
+  auto randomTripleH = [&](double noise, bool degenerate) {
+    Eigen::Vector3d p[3], q[3];
+    for (int i = 0; i < 3; ++i) {
+      p[i] = Eigen::Vector3d(g(rng), g(rng), 2 + g(rng));
+      if (degenerate && i == 2) p[i] = p[0] + (p[1] - p[0]) * 0.5 + Eigen::Vector3d::Constant(noise * g(rng));
+      q[i] = Eigen::AngleAxisd(g(rng), Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized()) * p[i] +
+             Eigen::Vector3d(g(rng), g(rng), g(rng)) * noise;
+    }
+    const Eigen::Vector3d ms = (p[0] + p[1] + p[2]) / 3.0, md = (q[0] + q[1] + q[2]) / 3.0;
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i) H += (p[i] - ms) * (q[i] - md).transpose();
+    return H;
+  };
+  std::vector<Eigen::Matrix3d> cases;
+  for (int k = 0; k < 20000; ++k) cases.push_back(randomTripleH(k % 3 == 0 ? 0.0 : 0.01, k % 7 == 0));
+  for (int k = 0; k < 4000; ++k) {
+    Eigen::Matrix3d M;
+    for (int i = 0; i < 9; ++i) M.data()[i] = g(rng);
+    switch (k % 10) {
+      case 0: M = M.col(0) * M.row(1); break;                                  // rank 1
+      case 1: M = M.col(0) * M.row(0) + M.col(1) * M.row(2); break;            // rank 2
+      case 2: M = Eigen::Matrix3d(Eigen::Vector3d(g(rng), g(rng), g(rng)).asDiagonal()); break;
+      case 3: for (int i = 0; i < 9; ++i) M.data()[i] = small(rng); break;      // integers, zeros
+      case 4: M *= std::pow(10.0, static_cast<double>(static_cast<int>(rng() % 600) - 300)); break;
+      case 5: M = M + M.transpose(); break;                                    // symmetric
+      case 6: M.setIdentity(); M(0, 0) = M(1, 1) = 2.0; M.row(static_cast<int>(rng() % 3)).swap(M.row(2)); break;
+      case 7: for (int i = 0; i < 9; ++i) if (rng() % 2) M.data()[i] = (rng() % 2) ? 0.0 : -0.0; break;
+      case 8: M = Eigen::Matrix3d::Identity() * (rng() % 2 ? 1.0 : -1.0); M(2, 2) = -0.0; break;
+      default: break;
+    }
+    cases.push_back(M);
+  }
+  // entries of independent magnitudes 1e-320 - 1e300 (tiny 2 x 2 blocks after the scaling,
+  // Jacobi rotations of exactly (1, 0)), and small integers with signed zeros
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::Matrix3d M;
+    for (int i = 0; i < 9; ++i) {
+      const unsigned t = static_cast<unsigned>(rng() % 8);
+      M.data()[i] = t == 0 ? 0.0 : t == 1 ? -0.0 : t < 5 ? static_cast<double>(small(rng))
+                  : g(rng) * std::pow(10.0, static_cast<double>(static_cast<int>(rng() % 621) - 320));
+    }
+    if (k % 2) M = M + M.transpose();
+    cases.push_back(M);
+  }
+  cases.push_back(Eigen::Matrix3d::Zero());
+  Eigen::Matrix3d nan = Eigen::Matrix3d::Identity();
+  nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  const auto same = [](const Svd3& a, const Svd3& b) {
+    return std::memcmp(a.U.data(), b.U.data(), sizeof(double) * 9) == 0 &&
+           std::memcmp(a.V.data(), b.V.data(), sizeof(double) * 9) == 0 &&
+           std::memcmp(a.sv.data(), b.sv.data(), sizeof(double) * 3) == 0;
+  };
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < cases.size();) {
+    const int n = 1 + static_cast<int>(rng() % 4);
+    Eigen::Matrix3d in[4];
+    for (int l = 0; l < n; ++l) in[l] = cases[(i + static_cast<std::size_t>(l)) % cases.size()];
+    if (i % 997 == 0) in[static_cast<int>(rng() % static_cast<unsigned>(n))] = nan;
+    Svd3 out[4];
+    jacobiSvd3(in, n, out);
+    for (int l = 0; l < n; ++l) {
+      Svd3 ref;
+      jacobiSvd3Eigen(in[l], &ref);
+      if (in[l].allFinite()) {
+        Eigen::JacobiSVD<Eigen::Matrix3d> e(in[l], Eigen::ComputeFullU | Eigen::ComputeFullV);
+        ASSERT_TRUE(e.singularValues() == ref.sv && e.matrixU() == ref.U && e.matrixV() == ref.V);
+      } else {
+        ASSERT_TRUE(out[l].sv.hasNaN());
+        continue;
+      }
+      ASSERT_TRUE(same(out[l], ref)) << "case " << i + static_cast<std::size_t>(l) << ":\n" << in[l] << "\nsv " << out[l].sv.transpose()
+                                     << " / " << ref.sv.transpose();
+      ++checked;
+    }
+    i += static_cast<std::size_t>(n);
+  }
+  EXPECT_GT(checked, cases.size() - 100);
+  if (!jacobiSvd3Batched()) GTEST_SKIP() << "no AVX2: jacobiSvd3 is Eigen's own here";
+}
+
+// RANSAC with its hypotheses fitted four at a time gives what one at a time gives: the same
+// transform, inliers, information and rmse, over outlier ratios from 0 to 90 %, iteration
+// limits from 1 to 300, fixed and per-pair thresholds.
+TEST(PoseEstimation, RansacBatchedEqualsOneHypothesisAtATime) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-2, 2);
+  int ok = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.2;
+    const int n = 3 + static_cast<int>(rng() % 150);
+    const double outliers = (trial % 10) * 0.1;
+    std::vector<Eigen::Vector3d> src, dst;
+    std::vector<double> thr2;
+    for (int i = 0; i < n; ++i) {
+      src.emplace_back(u(rng), u(rng), 2.5 + u(rng));
+      dst.push_back(T * src.back() + Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.005);
+      if (u(rng) < 4 * outliers - 2) dst.back() += Eigen::Vector3d(u(rng), u(rng), u(rng));
+      thr2.push_back(std::pow(0.02 + 0.02 * src.back().z(), 2));
+    }
+    RansacParams p;
+    p.iterations = 1 + static_cast<int>(rng() % 300);
+    p.seed = rng();
+    p.min_inliers = 3 + static_cast<int>(rng() % 10);
+    RansacParams one = p;
+    one.hypothesis_batch = 1;
+    for (bool per_pair : {false, true}) {
+      const RigidEstimate a = per_pair ? estimateRigidRansac(src, dst, p, thr2) : estimateRigidRansac(src, dst, p);
+      const RigidEstimate b = per_pair ? estimateRigidRansac(src, dst, one, thr2) : estimateRigidRansac(src, dst, one);
+      ASSERT_EQ(a.ok, b.ok) << "trial " << trial;
+      ASSERT_EQ(a.inliers, b.inliers) << "trial " << trial;
+      ASSERT_TRUE(a.T.matrix() == b.T.matrix()) << "trial " << trial;
+      ASSERT_TRUE(a.information == b.information) << "trial " << trial;
+      ASSERT_EQ(a.rmse, b.rmse) << "trial " << trial;
+      ok += a.ok;
+    }
+  }
+  EXPECT_GT(ok, 200);
+  EXPECT_LT(ok, 790);
 }
 
 // Per-correspondence thresholds (the tracker's depth-scaled inliers): far pairs displaced by

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/SVD>
+#include "acslam/slam/svd3.h"
 
 namespace acslam {
 namespace {
@@ -33,13 +33,17 @@ int countInliers(const Eigen::Isometry3d& T, const std::vector<Eigen::Vector3d>&
 }
 
 RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
-                     const RansacParams& p, const double* per_pair);
+                     const RansacParams& p, const double* per_pair, int batch);
 
 // Kabsch over n pairs given by index (idx = nullptr: 0 .. n-1), so that RANSAC's minimal
-// samples need no copies.
-bool kabschOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, const int* idx,
-              std::size_t n, Eigen::Isometry3d* T) {
-  if (n < 3) return false;
+// samples need no copies: the means and the correlation H, then from H's SVD the rotation.
+struct KabschSetup {
+  Eigen::Vector3d ms, md;
+  Eigen::Matrix3d H;
+};
+
+void kabschSetup(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, const int* idx,
+                 std::size_t n, KabschSetup* k) {
   auto at = [idx](std::size_t i) { return idx ? static_cast<std::size_t>(idx[i]) : i; };
   Eigen::Vector3d ms = Eigen::Vector3d::Zero(), md = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
@@ -50,16 +54,31 @@ bool kabschOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::
   md /= static_cast<double>(n);
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < n; ++i) H += (src[at(i)] - ms) * (dst[at(i)] - md).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  k->ms = ms;
+  k->md = md;
+  k->H = H;
+}
+
+bool kabschFinish(const KabschSetup& k, const Svd3& svd, Eigen::Isometry3d* T) {
   // degenerate (collinear or coincident) samples have two tiny singular values
-  if (svd.singularValues()(1) < 1e-9 * std::max(1.0, svd.singularValues()(0))) return false;
+  if (svd.sv(1) < 1e-9 * std::max(1.0, svd.sv(0))) return false;
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
-  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+  if ((svd.V * svd.U.transpose()).determinant() < 0) D(2, 2) = -1;
+  const Eigen::Matrix3d R = svd.V * D * svd.U.transpose();
   T->setIdentity();
   T->linear() = R;
-  T->translation() = md - R * ms;
+  T->translation() = k.md - R * k.ms;
   return true;
+}
+
+bool kabschOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, const int* idx,
+              std::size_t n, Eigen::Isometry3d* T) {
+  if (n < 3) return false;
+  KabschSetup k;
+  kabschSetup(src, dst, idx, n, &k);
+  Svd3 svd;
+  jacobiSvd3Eigen(k.H, &svd);
+  return kabschFinish(k, svd, T);
 }
 
 }  // namespace
@@ -71,18 +90,19 @@ bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Ve
 
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                                   const RansacParams& p) {
-  return ransac(src, dst, p, nullptr);
+  return ransac(src, dst, p, nullptr, p.hypothesis_batch);
 }
 
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                                   const RansacParams& p, const std::vector<double>& thr2) {
   if (thr2.size() != src.size()) return {};
-  return ransac(src, dst, p, thr2.data());
+  return ransac(src, dst, p, thr2.data(), p.hypothesis_batch);
 }
 
 namespace {
 RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
-                     const RansacParams& p, const double* per_pair) {
+                     const RansacParams& p, const double* per_pair, int batch) {
+  batch = std::min(std::max(batch, 1), 4);
   RigidEstimate best;
   const int n = static_cast<int>(src.size());
   if (n < 3 || static_cast<int>(dst.size()) != n) return best;
@@ -92,23 +112,55 @@ RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<
   std::vector<int> best_in;
   Eigen::Isometry3d best_T = Eigen::Isometry3d::Identity();
   // Adaptive number of iterations: stop once a sample of 3 inliers has been drawn with 99 %
-  // probability for the best inlier ratio so far (at most p.iterations).
+  // probability for the best inlier ratio so far (at most p.iterations). The hypotheses of up
+  // to `batch` iterations are fitted together (their SVDs in one four-lane call) and then judged
+  // in order, each as if alone: an iteration runs only while it < needed, and the samples drawn
+  // for iterations that do not run are discarded (the generator is this call's own).
   int needed = p.iterations;
-  for (int it = 0; it < needed; ++it) {
-    const int a = pick(rng), b = pick(rng), c = pick(rng);
-    if (a == b || b == c || a == c) continue;
-    Eigen::Isometry3d T;
-    const int sample[3] = {a, b, c};
-    if (!kabschOf(src, dst, sample, 3, &T)) continue;
-    // the sample itself must be consistent (rigid distances); the inliers are listed only
-    // for a new best
-    if (countInliers(T, src, dst, thr2, per_pair) > static_cast<int>(best_in.size())) {
-      best_in = inliersOf(T, src, dst, thr2, per_pair);
-      best_T = T;
-      const double w = static_cast<double>(best_in.size()) / n;
-      const double miss = 1.0 - w * w * w;
-      if (miss <= 1e-9) break;
-      needed = std::min(p.iterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))) + 1);
+  int it = 0;
+  bool done = false;
+  while (!done && it < needed) {
+    const int nb = std::min(batch, needed - it);
+    int sample[4][3];
+    bool skip[4];
+    int lane[4];
+    KabschSetup setup[4];
+    Eigen::Matrix3d H[4];
+    int lanes = 0;
+    for (int j = 0; j < nb; ++j) {
+      const int a = pick(rng), b = pick(rng), c = pick(rng);
+      sample[j][0] = a;
+      sample[j][1] = b;
+      sample[j][2] = c;
+      skip[j] = a == b || b == c || a == c;
+      if (skip[j]) continue;
+      kabschSetup(src, dst, sample[j], 3, &setup[j]);
+      lane[j] = lanes;
+      H[lanes++] = setup[j].H;
+    }
+    Svd3 svd[4];
+    if (lanes > 0) jacobiSvd3(H, lanes, svd);
+    for (int j = 0; j < nb; ++j) {
+      if (it >= needed) {
+        done = true;
+        break;
+      }
+      ++it;
+      if (skip[j]) continue;
+      Eigen::Isometry3d T;
+      if (!kabschFinish(setup[j], svd[lane[j]], &T)) continue;
+      // the inliers are listed only for a new best
+      if (countInliers(T, src, dst, thr2, per_pair) > static_cast<int>(best_in.size())) {
+        best_in = inliersOf(T, src, dst, thr2, per_pair);
+        best_T = T;
+        const double w = static_cast<double>(best_in.size()) / n;
+        const double miss = 1.0 - w * w * w;
+        if (miss <= 1e-9) {
+          done = true;
+          break;
+        }
+        needed = std::min(p.iterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))) + 1);
+      }
     }
   }
   if (static_cast<int>(best_in.size()) < std::max(3, p.min_inliers)) {

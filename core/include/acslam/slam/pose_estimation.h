@@ -27,6 +27,10 @@ struct RansacParams {
   // of an RGB-D camera (sigma = k z^2) and a keypoint's lateral error (pixel_sigma = its sigma in
   // px / fx, per metre of depth).
   double depth_noise = 0.0, pixel_sigma = 0.0, sigma_multiple = 3.0;
+  // Minimal-sample hypotheses fitted together (1 - 4; their SVDs share one four-lane call, see
+  // acslam/slam/svd3.h). The result is the same for every value: each hypothesis is judged in
+  // order as if alone (1 is the one-at-a-time reference of the tests).
+  int hypothesis_batch = 4;
 };
 
 struct RigidEstimate {
