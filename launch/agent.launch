@@ -5,9 +5,9 @@
        Interop: map_topic (a nav_msgs/OccupancyGrid from any SLAM; then pose_source:=tf),
        pose_source:=tf with map_frame/base_frame, move_base:=move_base (goals to an external
        move_base instead of the internal path follower). -->
-  <!-- malloc's heap in transparent huge pages (glibc's tunable; scripts/acslam sets it too, and
-       GLIBC_TUNABLES from the environment wins): a few % faster, the same results -->
-  <env name="GLIBC_TUNABLES" value="$(optenv GLIBC_TUNABLES glibc.malloc.hugetlb=1)"/>
+  <!-- glibc malloc tunables: the heap in transparent huge pages and a larger per-thread cache (as
+       scripts/acslam sets them; GLIBC_TUNABLES from the environment wins): a few % faster, the same results -->
+  <env name="GLIBC_TUNABLES" value="$(optenv GLIBC_TUNABLES glibc.malloc.hugetlb=1:glibc.malloc.tcache_count=2000)"/>
   <arg name="robot"/>
   <arg name="world"/>
   <arg name="method" default="ours"/>

@@ -5,9 +5,9 @@
        scripts/acslam run -\-distributed starts this. Agents are robot_0, robot_1 (robots:=1 or 2)
        and uav_0 (uav:=true), the names of the bundled worlds. On real robots: sim:=false robots:=0
        uav:=false here, and launch/agent.launch on each robot computer. -->
-  <!-- malloc's heap in transparent huge pages (glibc's tunable; scripts/acslam sets it too, and
-       GLIBC_TUNABLES from the environment wins): a few % faster, the same results -->
-  <env name="GLIBC_TUNABLES" value="$(optenv GLIBC_TUNABLES glibc.malloc.hugetlb=1)"/>
+  <!-- glibc malloc tunables: the heap in transparent huge pages and a larger per-thread cache (as
+       scripts/acslam sets them; GLIBC_TUNABLES from the environment wins): a few % faster, the same results -->
+  <env name="GLIBC_TUNABLES" value="$(optenv GLIBC_TUNABLES glibc.malloc.hugetlb=1:glibc.malloc.tcache_count=2000)"/>
   <arg name="world" default="$(find acslam)/worlds/house.yaml"/>
   <arg name="method" default="ours"/>
   <arg name="seed" default="1"/>

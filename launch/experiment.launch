@@ -2,9 +2,9 @@
   <!-- The paper's experiment, headless: sim_ode world + per-agent ORB SLAM + the exploration
        executor with a method preset, lockstep and faster than real time. Writes
        out/timeseries.csv, out/map.png and out/summary.json. -->
-  <!-- malloc's heap in transparent huge pages (glibc's tunable; scripts/acslam sets it too, and
-       GLIBC_TUNABLES from the environment wins): a few % faster, the same results -->
-  <env name="GLIBC_TUNABLES" value="$(optenv GLIBC_TUNABLES glibc.malloc.hugetlb=1)"/>
+  <!-- glibc malloc tunables: the heap in transparent huge pages and a larger per-thread cache (as
+       scripts/acslam sets them; GLIBC_TUNABLES from the environment wins): a few % faster, the same results -->
+  <env name="GLIBC_TUNABLES" value="$(optenv GLIBC_TUNABLES glibc.malloc.hugetlb=1:glibc.malloc.tcache_count=2000)"/>
   <arg name="world" default="$(find acslam)/worlds/house.yaml"/>
   <arg name="method" default="ours"/>  <!-- a preset of config/methods or a YAML file -->
   <arg name="seed" default="1"/>
