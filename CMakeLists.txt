@@ -93,6 +93,7 @@ target_link_libraries(acslam_core ${OpenCV_LIBS} yaml-cpp ${TINYXML2_LIBRARIES} 
 
 # --- sim_ode: the ODE world simulator, plain C++ ----------------------------------------------
 add_library(acslam_sim
+  sim_ode/src/gaussian_blur.cpp
   sim_ode/src/geometry.cpp
   sim_ode/src/physics.cpp
   sim_ode/src/renderer.cpp

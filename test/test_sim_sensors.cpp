@@ -2,10 +2,13 @@
 // puts it, the down-looking UAV camera, the laser, and ORB keypoints on textured and plain walls.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <random>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "acslam/sim/gaussian_blur.h"
 #include "acslam/sim/simulator.h"
 #include "acslam/sim/visualize.h"
 #include "sim_helpers.h"
@@ -264,4 +267,65 @@ TEST(Camera, DepthNoiseIsGaussianWithSigmaKZSquared) {
   EXPECT_EQ(cv::norm(f.depth, first.depth, cv::NORM_INF), 0.0);
   applyDepthNoise(spec, again, &f);
   EXPECT_GT(cv::norm(f.depth, first.depth, cv::NORM_INF), 0.0);
+}
+
+// gaussianBlurExact against cv::GaussianBlur(Size(0, 0), sigma, sigma, BORDER_REPLICATE), bit
+// for bit: sizes from 2 x 2 to 320 x 240 (odd ones too), noise, checkerboards, gradients,
+// constants, a lone bright column (every tap shows), sigmas around the kernel-size steps, the
+// cameras' 0.9, random ones, and the inputs handed to OpenCV (a submatrix, one row, sigma 6).
+TEST(Camera, ExactBlurIsOpenCvsGaussianBlur) {
+  std::mt19937 rng(13);
+  std::vector<double> sigmas = {0.05, 0.2, 0.3, 0.5, 0.75, 0.8, 0.9, 1.0, 1.2, 1.5, 2.0, 3.0, 4.0, 5.0, 5.05, 6.0};
+  for (int k = 1; k <= 10; ++k) {  // the sigmas where cvRound(6 sigma + 1) | 1 steps, +- 1e-9
+    sigmas.push_back((2 * k - 0.5) / 6.0 - 1e-9);
+    sigmas.push_back((2 * k - 0.5) / 6.0 + 1e-9);
+  }
+  for (int k = 0; k < 20; ++k) sigmas.push_back(std::uniform_real_distribution<double>(0.01, 5.0)(rng));
+  const std::vector<cv::Size> sizes = {{2, 2}, {8, 8}, {9, 7}, {15, 13}, {33, 2}, {2, 40}, {160, 120}, {161, 121}, {320, 240}};
+  int compared = 0;
+  for (const cv::Size& sz : sizes)
+    for (int pattern = 0; pattern < 6; ++pattern) {
+      cv::Mat img(sz, CV_8UC1);
+      for (int y = 0; y < sz.height; ++y)
+        for (int x = 0; x < sz.width; ++x) {
+          uint8_t v = 0;
+          switch (pattern) {
+            case 0: v = static_cast<uint8_t>(rng()); break;
+            case 1: v = ((x / 2 + y / 3) % 2) ? 255 : 0; break;
+            case 2: v = static_cast<uint8_t>((x * 7 + y * 3) % 256); break;
+            case 3: v = 255; break;
+            case 4: v = x == sz.width / 2 ? 255 : 0; break;
+            default: v = (rng() % 5 == 0) ? 255 : static_cast<uint8_t>(rng() % 3); break;
+          }
+          img.at<uint8_t>(y, x) = v;
+        }
+      const cv::Mat before = img.clone();
+      for (double sigma : sigmas) {
+        cv::Mat want, got;
+        cv::GaussianBlur(img, want, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+        gaussianBlurExact(img, got, sigma);
+        ASSERT_EQ(got.size(), want.size());
+        ASSERT_EQ(got.type(), CV_8UC1);
+        ASSERT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << sz << " pattern " << pattern << " sigma " << sigma;
+        ++compared;
+      }
+      ASSERT_EQ(cv::norm(img, before, cv::NORM_INF), 0.0);  // the source is only read
+    }
+  // handed to OpenCV: a submatrix, a single row, a kernel of more than 31 taps; in place
+  cv::Mat big(50, 60, CV_8UC1);
+  cv::randu(big, 0, 256);
+  for (const cv::Mat& in : {big(cv::Rect(3, 4, 40, 30)), big.row(7).clone(), big.clone()}) {
+    cv::Mat want, got;
+    cv::GaussianBlur(in, want, cv::Size(0, 0), 6.0, 6.0, cv::BORDER_REPLICATE);
+    gaussianBlurExact(in, got, 6.0);
+    ASSERT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0);
+    cv::GaussianBlur(in, want, cv::Size(0, 0), 0.9, 0.9, cv::BORDER_REPLICATE);
+    gaussianBlurExact(in, got, 0.9);
+    ASSERT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0);
+  }
+  cv::Mat same = big.clone(), want;
+  cv::GaussianBlur(big, want, cv::Size(0, 0), 0.9, 0.9, cv::BORDER_REPLICATE);
+  gaussianBlurExact(same, same, 0.9);
+  EXPECT_EQ(cv::norm(same, want, cv::NORM_INF), 0.0);
+  EXPECT_EQ(compared, static_cast<int>(sizes.size() * 6 * sigmas.size()));
 }

@@ -1,5 +1,7 @@
 #include "acslam/sim/simulator.h"
 
+#include "acslam/sim/gaussian_blur.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -135,7 +137,7 @@ CameraPose Simulator::cameraPose(std::size_t i) const {
 void applyBlur(const CameraSpec& spec, CameraFrame* frame) {
   if (spec.blur_sigma <= 0.0) return;
   cv::Mat blurred;  // a new buffer: the caller may still hold the previous frame's
-  cv::GaussianBlur(frame->intensity, blurred, cv::Size(0, 0), spec.blur_sigma, spec.blur_sigma, cv::BORDER_REPLICATE);
+  gaussianBlurExact(frame->intensity, blurred, spec.blur_sigma);  // cv::GaussianBlur's result
   frame->intensity = blurred;
 }
 
