@@ -114,7 +114,7 @@ Frontiers OpenCvFrontierDetector::detectOnMap(const GridMap& map) const {
     return m.out;
   m.valid = false;  // (stays invalid if compute throws)
   ++runs_;
-  m.out = compute(map);
+  m.out = compute(map, /*crop=*/true);
   m.w = map.width();
   m.h = map.height();
   m.res = map.resolution();
@@ -148,14 +148,12 @@ bool OpenCvFrontierDetector::enclosingRadiusAbove(const std::vector<cv::Point>& 
   return r > r_min;
 }
 
-Frontiers OpenCvFrontierDetector::compute(const GridMap& map) const { return computeIn(map, true); }
-
 void OpenCvFrontierDetector::imageRow(const int8_t* cells, int n, const OccupancyThresholds& thr, unsigned char* image,
                                       unsigned char* obstacles) {
   classifyRow(cells, n, thr, ClassMasks(thr), image, obstacles);
 }
 
-Frontiers OpenCvFrontierDetector::detectWholeGrid(const GridMap& map) const { return computeIn(map, false); }
+Frontiers OpenCvFrontierDetector::detectWholeGrid(const GridMap& map) const { return compute(map, /*crop=*/false); }
 
 // The image of a grid is 205 wherever a cell is neither free nor occupied, and every step below
 // is local (Canny's 3 x 3 Sobel and suppression, dilations, contours of the frontier cells,
@@ -166,7 +164,7 @@ Frontiers OpenCvFrontierDetector::detectWholeGrid(const GridMap& map) const { re
 // the same uniform values. Contours and cells go back to grid coordinates before anything
 // reads their position (the min_radius test's float circle among them). The grids of a run
 // keep a border of about 40 unknown cells on each side: a third of the cells.
-Frontiers OpenCvFrontierDetector::computeIn(const GridMap& map, bool crop) const {
+Frontiers OpenCvFrontierDetector::compute(const GridMap& map, bool crop) const {
   constexpr int kCropMargin = 4;
   const int W = map.width(), H = map.height();
   if (W < 3 || H < 3) return {};
@@ -195,7 +193,7 @@ Frontiers OpenCvFrontierDetector::computeIn(const GridMap& map, bool crop) const
       y0 = std::min(y0, y);
       y1 = y;
     }
-    if (x1 < 0) return {};  // no free cell: no frontier cell
+    if (x1 < 0) return {};  // no free or occupied cell: no frontier cell
     x0 = std::max(0, x0 - kCropMargin);
     y0 = std::max(0, y0 - kCropMargin);
     x1 = std::min(W - 1, x1 + kCropMargin);

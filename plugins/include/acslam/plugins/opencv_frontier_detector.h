@@ -43,8 +43,7 @@ class OpenCvFrontierDetector : public FrontierDetector {
   int obstacle_margin_ = 2;
   double min_radius_ = 0;
   double split_length_ = 0;
-  Frontiers compute(const GridMap& map) const;
-  Frontiers computeIn(const GridMap& map, bool crop) const;
+  Frontiers compute(const GridMap& map, bool crop) const;
   struct Memo {
     bool valid = false;
     int w = 0, h = 0;
