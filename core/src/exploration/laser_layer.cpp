@@ -70,14 +70,15 @@ bool haveAvx2() {
 
 void rasterizeScan(GridMap* layer, const Pose2D& pose, const RangeScan& scan, double range, double step,
                    int8_t free_value, int8_t hit_value, std::vector<double>* samples) {
-  if (layer->empty() || !(step > 0)) return;
+  const double longest = std::min(range, scan.range_max);
+  // (the per-beam loop would never end on an infinite clear_to; the sample list neither)
+  if (layer->empty() || !(step > 0) || !std::isfinite(longest)) return;
   const double res = layer->resolution();
   const GridMap::Locator at = layer->locator();  // (the stores below would reload the grid's geometry)
   int8_t* const cells = layer->data().data();
   const double px = pose.x, py = pose.y;
   // The distances of the samples, accumulated as the per-beam loop `for (d = 0; d < clear_to;
   // d += step)` does, once for every beam: up to the first at or past the longest clear_to.
-  const double longest = std::min(range, scan.range_max);
   std::vector<double>& D = *samples;
   D.clear();
   for (double d = 0.0;; d += step) {

@@ -16,6 +16,8 @@ namespace acslam {
 // of the return becomes hit_value. clear_to is the return's distance minus one cell
 // (resolution) or, without a return, min(range, range_max). Points outside the grid are
 // skipped; later beams overwrite earlier ones (last observation wins). `samples` is scratch.
+// Nothing is written for step <= 0 or an infinite min(range, range_max) (the executor's range
+// is a validated 0 - 100 m).
 // Where the CPU has AVX2 the points of a beam are located four at a time, with the same
 // arithmetic (no fused multiply-add) and the scalar path for points near a cell border.
 void rasterizeScan(GridMap* layer, const Pose2D& pose, const RangeScan& scan, double range, double step,
