@@ -1,8 +1,8 @@
 // cv::GaussianBlur(src, dst, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE) for the
 // cameras' 8-bit intensity images, bit for bit and without OpenCV's per-call costs: the blur of
-// the simulated optics (CameraSpec::blur_sigma) was 2 % of an experiment, 37 us per 160 x 120
-// frame at sigma 0.9 against 5 us here. See gaussian_blur.cpp for how OpenCV's fixed-point
-// result is reproduced and which inputs are handed to OpenCV itself.
+// the simulated optics (CameraSpec::blur_sigma) was 2 % of an experiment (README, Exploration
+// speed). See gaussian_blur.cpp for how OpenCV's fixed-point result is reproduced and which
+// inputs are handed to OpenCV itself.
 #pragma once
 
 #include <opencv2/core.hpp>
