@@ -190,3 +190,124 @@ TEST(PoseGraph, EdgeFromANodeToItselfKeepsItsCrossTerms) {
   const Matrix6d H = B0.transpose() * info * B0 + (Ai + Aj).transpose() * info * (Ai + Aj);
   EXPECT_TRUE(g.marginalCovariance(1).isApprox(H.inverse(), 1e-9)) << g.marginalCovariance(1) << "\n\n" << H.inverse();
 }
+
+namespace {
+
+// a camera's rotation on a level base: optical axis forward along the base's x, tilted down
+Eigen::Matrix3d mounting() {
+  Eigen::Matrix3d forward;  // base <- optical (z forward, x right, y down)
+  forward << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return forward * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+}
+
+Eigen::Isometry3d levelPose(const Eigen::Matrix3d& M, double x, double y, double z, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * M;
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+// how far T's rotation is from a turn about the world's z after M (0 for a level pose)
+double tiltOf(const Eigen::Isometry3d& T, const Eigen::Matrix3d& M) {
+  const Eigen::Matrix3d A = T.linear() * M.transpose();
+  return std::sqrt(A(0, 2) * A(0, 2) + A(1, 2) * A(1, 2) + A(2, 0) * A(2, 0) + A(2, 1) * A(2, 1));
+}
+
+// the information of a RANSAC estimate over points in front of the camera (J^T J with the
+// translation-rotation coupling the tracker's edges have)
+Matrix6d pointInformation(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Matrix6d H = Matrix6d::Zero();
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::Vector3d p(u(rng), 0.5 * u(rng), 2.5 + 1.5 * u(rng));
+    Eigen::Matrix<double, 3, 6> J;
+    J.leftCols<3>() = Eigen::Matrix3d::Identity();
+    J.rightCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;
+    H += J.transpose() * J;
+  }
+  return H / (0.01 * 0.01);
+}
+
+}  // namespace
+
+// Level poses (setLevelAxis): a loop of level camera poses with level but drifting measurements
+// and informations that couple translation and rotation. Optimised with the level axis, every
+// node stays level and the result is the optimum among level graphs (the gradient of chi2 along
+// the four level directions of every node vanishes); without it the same graph tilts. The
+// marginal covariance has no tilt.
+TEST(PoseGraph, LevelAxisKeepsLevelPosesLevelAtTheLevelOptimum) {
+  const Eigen::Matrix3d M = mounting();
+  const Eigen::Vector3d up = M.row(2).transpose();  // the world's z in the camera frame
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const int n = 16;
+  std::vector<Eigen::Isometry3d> truth;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    truth.push_back(levelPose(M, 3 * std::sin(a), 3 - 3 * std::cos(a), 0.1 * std::sin(2 * a), a));
+  }
+  // a level measurement: the true relative pose moved by a level error
+  auto measured = [&](int a, int b) {
+    const Eigen::Isometry3d e = levelPose(Eigen::Matrix3d::Identity(), 0.03 * noise(rng), 0.03 * noise(rng),
+                                          0.01 * noise(rng), 0.02 + 0.01 * noise(rng));
+    const Eigen::Isometry3d Ta = truth[static_cast<std::size_t>(a)], Tb = truth[static_cast<std::size_t>(b)];
+    // the error applied in the world at b, then expressed from a: level poses stay level
+    Eigen::Isometry3d Tb_err = Tb;
+    Tb_err.linear() = e.linear() * Tb.linear();
+    Tb_err.translation() = Tb.translation() + e.translation();
+    return Eigen::Isometry3d(Ta.inverse() * Tb_err);
+  };
+  PoseGraph level, free;
+  Eigen::Isometry3d cur = truth[0];
+  level.addNode(cur);
+  for (int i = 1; i < n; ++i) {
+    const Eigen::Isometry3d z = measured(i - 1, i);
+    cur = cur * z;
+    level.addNode(cur);
+    level.addEdge({i - 1, i, z, pointInformation(rng), false});
+  }
+  level.addEdge({n - 1, 0, measured(n - 1, 0), 4 * pointInformation(rng), true});
+  level.addEdge({n / 2, 1, measured(n / 2, 1), 4 * pointInformation(rng), true});
+  for (const auto& T : level.nodes()) ASSERT_LT(tiltOf(T, M), 1e-9) << "the start is level";
+  free = level;
+  const PoseGraph start = level;
+  level.setLevelAxis(up);
+  const double before = level.chi2();
+  const double after = level.optimize(50);
+  EXPECT_LT(after, 0.2 * before);
+  double max_tilt = 0, free_tilt = 0;
+  free.optimize(50);
+  for (int i = 0; i < n; ++i) {
+    max_tilt = std::max(max_tilt, tiltOf(level.nodes()[static_cast<std::size_t>(i)], M));
+    free_tilt = std::max(free_tilt, tiltOf(free.nodes()[static_cast<std::size_t>(i)], M));
+  }
+  EXPECT_LT(max_tilt, 1e-9);
+  EXPECT_GT(free_tilt, 1e-4) << "the 6-dof optimum tilts (else the test shows nothing)";
+  // stationary along the level directions: translation, and a turn about `up` (central
+  // differences of chi2 over each node's increment), against the same gradient at the start
+  const double h = 1e-6;
+  auto levelGradient = [&](const PoseGraph& g) {
+    double max_grad = 0;
+    for (int i = 1; i < n; ++i)
+      for (int k = 0; k < 4; ++k) {
+        Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+        if (k < 3) d(k) = h;
+        else d.tail<3>() = h * up;
+        PoseGraph p = g, m = g;
+        p.setNode(i, PoseGraph::retract(g.nodes()[static_cast<std::size_t>(i)], d));
+        m.setNode(i, PoseGraph::retract(g.nodes()[static_cast<std::size_t>(i)], -d));
+        max_grad = std::max(max_grad, std::fabs(p.chi2() - m.chi2()) / (2 * h));
+      }
+    return max_grad;
+  };
+  const double grad_start = levelGradient(start), grad_end = levelGradient(level);
+  EXPECT_GT(grad_start, 1e5);
+  EXPECT_LT(grad_end, 1e-7 * grad_start) << "chi2 " << before << " -> " << after;
+  // no variance in the tilt: a rotation about any axis orthogonal to `up`
+  const Matrix6d cov = level.marginalCovariance(n - 1);
+  const Eigen::Vector3d side = up.cross(Eigen::Vector3d::UnitX()).normalized();
+  EXPECT_LT(std::fabs(side.dot(cov.bottomRightCorner<3, 3>() * side)), 1e-12);
+  EXPECT_GT(up.dot(cov.bottomRightCorner<3, 3>() * up), 1e-8);
+  EXPECT_GT(cov(0, 0), 1e-8);
+  RecordProperty("free_tilt_urad", static_cast<int>(1e6 * free_tilt));
+}

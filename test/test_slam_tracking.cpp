@@ -110,6 +110,120 @@ TEST(PoseEstimation, KabschAndRansacOnAKnownTransform) {
   EXPECT_FALSE(estimateRigidRansac(few_s, few_d).ok);
 }
 
+// The level fit (RansacParams::level): exact on a level motion seen through a tilted mounting,
+// degenerate on points stacked vertically, RANSAC through 30 % outliers, and the estimate is
+// level: a turn about the world's z after the mounting, whatever the data.
+TEST(PoseEstimation, LevelFitAndRansacOnAKnownLevelMotion) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-2, 2);
+  // a camera looking down (the UAV's): base <- optical
+  const Eigen::Matrix3d M = sim::CameraPose{0, 0, 0, 0, -M_PI / 2}.toIsometry().linear();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // world <- camera, level
+  T.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix() * M;
+  T.translation() = Eigen::Vector3d(1.2, -0.4, 5.0);
+  std::vector<Eigen::Vector3d> src, dst;
+  for (int i = 0; i < 100; ++i) {
+    src.emplace_back(u(rng), u(rng), 4 + 0.5 * u(rng));
+    dst.push_back(T * src.back());
+  }
+  auto tilt = [&](const Eigen::Isometry3d& E) {
+    const Eigen::Matrix3d A = E.linear() * M.transpose();
+    return std::fabs(A(2, 2) - 1.0) + std::fabs(A(0, 2)) + std::fabs(A(1, 2));
+  };
+  Eigen::Isometry3d E;
+  ASSERT_TRUE(kabschLevel(src, dst, M, &E));
+  EXPECT_LT((E.matrix() - T.matrix()).norm(), 1e-9);
+  // points on one vertical line of the world: no yaw
+  std::vector<Eigen::Vector3d> line_s, line_d;
+  for (int i = 0; i < 5; ++i) {
+    line_s.push_back(T.inverse() * Eigen::Vector3d(1, 1, 0.3 * i));
+    line_d.push_back(T * line_s.back());
+  }
+  EXPECT_FALSE(kabschLevel(line_s, line_d, M, &E)) << "degenerate sample accepted";
+  // a tilted truth: the fit stays level
+  Eigen::Isometry3d tilted = T;
+  tilted.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()).toRotationMatrix() * T.linear();
+  std::vector<Eigen::Vector3d> tilted_d;
+  for (const auto& p : src) tilted_d.push_back(tilted * p);
+  ASSERT_TRUE(kabschLevel(src, tilted_d, M, &E));
+  EXPECT_LT(tilt(E), 1e-12);
+  // 30 % outliers
+  for (int i = 0; i < 30; ++i) dst[static_cast<std::size_t>(i)] += Eigen::Vector3d(u(rng), u(rng), u(rng));
+  RansacParams p;
+  p.level = true;
+  p.level_R_src = M;
+  const RigidEstimate r = estimateRigidRansac(src, dst, p);
+  ASSERT_TRUE(r.ok);
+  EXPECT_LT((r.T.matrix() - T.matrix()).norm(), 1e-6);
+  EXPECT_GE(r.inliers.size(), 70u);
+  EXPECT_LE(r.inliers.size(), 72u);
+  EXPECT_LT(tilt(r.T), 1e-12);
+  EXPECT_TRUE(r.information.isApprox(estimateRigidRansac(src, dst).information, 1e-6))
+      << "the same information as the 6-dof estimate of the same inliers";
+}
+
+// Why the UAV tracks level: from 5 m the floor's depth noise (k z^2, 3 cm) tilts a 6-dof
+// estimate, and a tilt moves it sideways by z times the tilt. On frames rendered over the house
+// (a 0.2 m move, the UAV's motion per SLAM frame), the level fit's error is well below the
+// 6-dof RANSAC's (35 and 6 mm on 60 poses when this was written: `scripts/acslam bench orb
+// --agent uav`).
+TEST(PoseEstimation, LevelFitOnTheUavsRenderedFramesBeatsTheSixDofFit) {
+  const auto w = sim::openWorld(sourceDir() + "/worlds/house.yaml");
+  const sim::RobotSpec* uav = nullptr;
+  for (const auto& r : w->spec.robots)
+    if (r.type == sim::AgentType::Uav) uav = &r;
+  ASSERT_NE(uav, nullptr);
+  sim::CameraSpec spec = uav->camera;
+  spec.depth_noise = 0.0012;
+  spec.blur_sigma = 0.9;
+  spec.max_range = 8.0;
+  const PinholeCamera cam = cameraOf(spec);
+  const Eigen::Matrix3d M = sim::baseToCamera(*uav).linear();
+  sim::Renderer renderer(*w->geometry);
+  OrbExtractor orb;
+  std::mt19937_64 rng(2);
+  const auto bounds = w->geometry->bounds();
+  std::uniform_real_distribution<double> ux(bounds.min_x + 2, bounds.max_x - 2), uy(bounds.min_y + 2, bounds.max_y - 2),
+      uyaw(-M_PI, M_PI);
+  auto frame = [&](const sim::CameraPose& p) {
+    sim::CameraFrame f;
+    renderer.render(spec, p, &f);
+    sim::applyBlur(spec, &f);
+    sim::applyDepthNoise(spec, rng, &f);
+    return orb.extract(f.intensity, f.depth, cam, 0.0);
+  };
+  double err6 = 0, err4 = 0;
+  int n = 0;
+  for (int k = 0; k < 40 && n < 20; ++k) {
+    const sim::CameraPose p1{ux(rng), uy(rng), uav->altitude, uyaw(rng), spec.pitch_deg * M_PI / 180};
+    const sim::CameraPose p2{p1.x + 0.2 * std::cos(p1.yaw), p1.y + 0.2 * std::sin(p1.yaw), p1.z, p1.yaw + 0.03, p1.pitch};
+    const RgbdFrame a = frame(p1), b = frame(p2);
+    // camera 1's points in the world (camera 1 at its true pose; the world's z is up)
+    const Eigen::Isometry3d w1 = p1.toIsometry(), w2 = p2.toIsometry();
+    std::vector<Eigen::Vector3d> src, dst;
+    for (const auto& [ia, ib] : matchOrb(a.descriptors, b.descriptors)) {
+      if (!a.hasDepth(static_cast<std::size_t>(ia)) || !b.hasDepth(static_cast<std::size_t>(ib))) continue;
+      src.push_back(b.points[static_cast<std::size_t>(ib)]);
+      dst.push_back(w1 * a.points[static_cast<std::size_t>(ia)]);
+    }
+    RansacParams p6, p4;
+    p6.min_inliers = p4.min_inliers = 20;
+    p4.level = true;
+    p4.level_R_src = M;
+    const RigidEstimate e6 = estimateRigidRansac(src, dst, p6), e4 = estimateRigidRansac(src, dst, p4);
+    if (!e6.ok || !e4.ok) continue;
+    err6 += (e6.T.translation() - w2.translation()).norm();
+    err4 += (e4.T.translation() - w2.translation()).norm();
+    ++n;
+  }
+  ASSERT_GE(n, 15);
+  err6 /= n;
+  err4 /= n;
+  EXPECT_LT(err4, 0.5 * err6);
+  RecordProperty("six_dof_mm", static_cast<int>(1000 * err6));
+  RecordProperty("level_mm", static_cast<int>(1000 * err4));
+}
+
 // The four-lane SVD against Eigen::JacobiSVD, bit for bit (U, V, singular values), on the
 // matrices RANSAC fits (correlations of random and near-degenerate point triples) and on hard
 // ones: rank 0 - 2, exact ties, signed zeros, diagonal and permuted, integers, scales from 1e-300
@@ -520,11 +634,16 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   const sim::CameraSpec spec = w->spec.robots[0].camera;
   const Eigen::Isometry3d base_T_cam = sim::CameraPose{0, 0, spec.mount_height, 0, 0}.toIsometry();
   const Pose2D spawn = w->spec.robots[0].pose;
-  TrackerParams with, without;
+  TrackerParams with, without, level;
   without.loop_closure = false;
-  Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without);
+  // a third tracker with level motion (TrackerParams::level_motion): its keyframes stay level
+  // through the fusion and the loop closures' optimisation
+  level.level_motion = true;
+  level.base_R_camera = base_T_cam.linear();
+  Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without), lv(cameraOf(spec), level);
   OrbExtractor orb;
   Eigen::Isometry3d truth_cam = Eigen::Isometry3d::Identity();
+  Pose2D last_odom = sim.odometry(0);
   sim.onCamera([&](std::size_t i, const sim::CameraFrame& f) {
     if (i != 0) return;
     const Pose2D o = sim.odometry(0);
@@ -532,6 +651,10 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
     const RgbdFrame rf = orb.extract(f.intensity, f.depth, cameraOf(spec), f.stamp);
     lc.track(rf, &odom_T_cam);
     nolc.track(rf, &odom_T_cam);
+    // the level tracker fuses the odometry too (the fusion's 6-dof step is levelled again)
+    const Matrix6d info = odometryIncrementInformation(last_odom, o, base_T_cam, AgentSlamParams::OdometryNoiseModel{});
+    lv.track(rf, &odom_T_cam, &info);
+    last_odom = o;
     const sim::BodyState s = sim.truth(0);
     truth_cam = basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam;
   });
@@ -541,6 +664,16 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   EXPECT_GE(lc.loopClosures(), 1);
   EXPECT_EQ(nolc.loopClosures(), 0);
   EXPECT_LT(e_lc, e_nolc) << "loop closure did not reduce the end-point error";
+  const double e_lv = (lv.pose().translation() - truth_cam.translation()).norm();
+  EXPECT_GE(lv.loopClosures(), 1);
+  EXPECT_LT(e_lv, e_nolc) << "level tracking with loop closure";
+  double tilt = 0;
+  for (const Keyframe& k : lv.keyframes()) {
+    const Eigen::Matrix3d A = k.world_T_camera.linear() * base_T_cam.linear().transpose();
+    tilt = std::max(tilt, std::hypot(A(0, 2), A(1, 2)));
+  }
+  EXPECT_LT(tilt, 1e-9) << "a keyframe of the level tracker tilted";
+  RecordProperty("end_error_level_mm", static_cast<int>(1000 * e_lv));
   RecordProperty("loop_closures", lc.loopClosures());
   RecordProperty("end_error_lc_mm", static_cast<int>(1000 * e_lc));
   RecordProperty("end_error_no_lc_mm", static_cast<int>(1000 * e_nolc));

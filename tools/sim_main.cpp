@@ -465,6 +465,7 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
   double blur = 0.9, noise = 0.0012;
   int features = 300, poses = 40;
   uint64_t seed = 1;
+  std::string agent = "ground";  // whose camera: the first ground robot's or the first UAV's
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
@@ -474,12 +475,16 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
     else if (a == "--depth-noise") noise = toDouble(a, v);
     else if (a == "--features") features = static_cast<int>(toDouble(a, v));
     else if (a == "--poses") poses = static_cast<int>(toDouble(a, v));
+    else if (a == "--agent") {
+      if (v != "ground" && v != "uav") throw UsageError("--agent '" + v + "' must be ground or uav");
+      agent = v;
+    }
     else if (a == "--seed") {
       const double x = toDouble(a, v);
       if (x < 0 || x != std::floor(x)) throw UsageError("--seed '" + v + "' must be a non-negative integer");
       seed = static_cast<uint64_t>(x);
     }
-    else throw UsageError("unknown option '" + a + "' (--world --blur --depth-noise --features --poses --seed)");
+    else throw UsageError("unknown option '" + a + "' (--world --agent --blur --depth-noise --features --poses --seed)");
   }
   if (world_file.empty()) throw UsageError("--world WORLD.yaml is required");
   if (!(blur >= 0 && blur <= 5)) throw UsageError("--blur must be in [0, 5]");
@@ -487,13 +492,18 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
   if (features < 10 || features > 5000) throw UsageError("--features must be in [10, 5000]");
   if (poses < 1 || poses > 10000) throw UsageError("--poses must be in [1, 10000]");
   auto world = acslam::sim::openWorld(world_file);
-  const acslam::sim::RobotSpec* ground = nullptr;
+  const AgentType type = agent == "uav" ? AgentType::Uav : AgentType::Ground;
+  const acslam::sim::RobotSpec* robot = nullptr;
   for (const auto& r : world->spec.robots)
-    if (r.type == AgentType::Ground) ground = &r;
-  if (!ground) throw UsageError(world_file + ": no ground robot, whose camera is measured");
-  acslam::sim::CameraSpec spec = ground->camera;
+    if (r.type == type && !robot) robot = &r;
+  if (!robot) throw UsageError(world_file + ": no " + agent + " agent, whose camera is measured");
+  acslam::sim::CameraSpec spec = robot->camera;
   spec.blur_sigma = blur;
   spec.depth_noise = noise;
+  if (type == AgentType::Uav) spec.max_range = 8.0;  // as bench slam and the experiment: the floor is 5 m below
+  const double camera_z = type == AgentType::Uav ? robot->altitude : spec.mount_height;
+  const double camera_pitch = spec.pitch_deg * M_PI / 180.0;
+  const Eigen::Matrix3d base_R_camera = acslam::sim::baseToCamera(*robot).linear();
   const acslam::PinholeCamera cam = acslam::sim::pinholeCamera(spec);
   acslam::OrbParams op;
   op.features = features;
@@ -520,11 +530,11 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
   std::vector<acslam::sim::CameraPose> starts;
   for (int tries = 0; static_cast<int>(starts.size()) < poses && tries < 100 * poses; ++tries) {
     const acslam::Point2D c = free[pick(rng)];
-    const acslam::sim::CameraPose p{c.x, c.y, spec.mount_height, heading(rng), 0.0};
+    const acslam::sim::CameraPose p{c.x, c.y, camera_z, heading(rng), camera_pitch};
     if (frame(p).validPoints() >= 50) starts.push_back(p);  // not facing a bare wall up close
   }
-  std::cout << std::fixed << std::setprecision(1) << "world " << world->spec.name << ", " << starts.size()
-            << " poses, blur " << blur << " px, " << features << " ORB features, depth noise " << std::setprecision(4)
+  std::cout << std::fixed << std::setprecision(1) << "world " << world->spec.name << ", " << robot->name << "'s camera, "
+            << starts.size() << " poses, blur " << blur << " px, " << features << " ORB features, depth noise " << std::setprecision(4)
             << noise << " z^2\n" << std::setprecision(1);
   // extraction time per frame on the start frames: acslam's OrbFeatures (the default) and cv::ORB,
   // alternating 3 times (the fastest of each), and whether their features are the same
@@ -563,16 +573,20 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
             << std::setprecision(1) << "\n";
   std::ostringstream js;
   js << std::fixed << std::setprecision(2) << "{\"bench\": \"orb\", \"world\": \"" << world->spec.name
-     << "\", \"blur\": " << blur << ", \"features\": " << features << ", \"poses\": " << starts.size()
+     << "\", \"agent\": \"" << agent << "\", \"blur\": " << blur << ", \"features\": " << features << ", \"poses\": " << starts.size()
      << ", \"extract_us\": " << us_acslam << ", \"extract_opencv_us\": " << us_opencv
      << ", \"identical\": " << (identical ? "true" : "false") << ", \"motions\": [";
   bool first = true;
   for (const Motion& m : motions) {
     double valid = 0, matches = 0, correct = 0, inliers = 0;
+    // the estimates' errors against the truth: the 6-dof RANSAC and the level one (RansacParams::
+    // level, the tracker's level_motion), over the poses where each succeeded
+    double err_t[2] = {0, 0}, err_r[2] = {0, 0};
+    int solved[2] = {0, 0};
     for (const auto& p1 : starts) {
       const double yaw2 = p1.yaw + m.yaw_deg * M_PI / 180.0;
       const acslam::sim::CameraPose p2{p1.x + m.forward * std::cos(p1.yaw), p1.y + m.forward * std::sin(p1.yaw),
-                                       p1.z, yaw2, 0.0};
+                                       p1.z, yaw2, p1.pitch};
       const acslam::RgbdFrame a = frame(p1), b = frame(p2);
       const Eigen::Isometry3d truth = p1.toIsometry().inverse() * p2.toIsometry();
       std::vector<Eigen::Vector3d> src, dst;
@@ -584,16 +598,39 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
       }
       acslam::RansacParams rp;
       rp.min_inliers = 20;
-      inliers += acslam::estimateRigidRansac(src, dst, rp).inliers.size();
+      const acslam::RigidEstimate six = acslam::estimateRigidRansac(src, dst, rp);
+      inliers += six.inliers.size();
+      rp.level = true;
+      // dst is in camera 1's frame: its level frame is camera 1's base, so the level fit runs on
+      // points carried into the base frames (src by the mounting too) and is carried back
+      std::vector<Eigen::Vector3d> dst_base;
+      for (const auto& q : dst) dst_base.push_back(base_R_camera * q);
+      rp.level_R_src = base_R_camera;
+      acslam::RigidEstimate level = acslam::estimateRigidRansac(src, dst_base, rp);
+      level.T = Eigen::Isometry3d(base_R_camera.transpose()) * level.T;
+      const acslam::RigidEstimate* est[2] = {&six, &level};
+      for (int k = 0; k < 2; ++k) {
+        if (!est[k]->ok) continue;
+        const Eigen::Isometry3d e = truth.inverse() * est[k]->T;
+        err_t[k] += e.translation().norm();
+        err_r[k] += Eigen::AngleAxisd(e.linear()).angle();
+        ++solved[k];
+      }
       valid += a.validPoints();
       matches += src.size();
     }
     const double n = std::max<std::size_t>(1, starts.size());
     std::cout << "  forward " << std::setprecision(2) << m.forward << " m, turn " << std::setprecision(0) << m.yaw_deg
               << " deg: " << std::setprecision(1) << valid / n << " keypoints with depth, " << matches / n
-              << " matches, " << correct / n << " correct (15 cm), " << inliers / n << " RANSAC inliers\n";
+              << " matches, " << correct / n << " correct (15 cm), " << inliers / n << " RANSAC inliers; pose error 6-dof "
+              << 1000 * err_t[0] / std::max(1, solved[0]) << " mm " << 1000 * err_r[0] / std::max(1, solved[0])
+              << " mrad (" << solved[0] << " solved), level " << 1000 * err_t[1] / std::max(1, solved[1]) << " mm "
+              << 1000 * err_r[1] / std::max(1, solved[1]) << " mrad (" << solved[1] << ")\n";
     js << (first ? "" : ", ") << "{\"forward_m\": " << m.forward << ", \"turn_deg\": " << m.yaw_deg
-       << ", \"matches\": " << matches / n << ", \"correct\": " << correct / n << ", \"inliers\": " << inliers / n << "}";
+       << ", \"matches\": " << matches / n << ", \"correct\": " << correct / n << ", \"inliers\": " << inliers / n
+       << ", \"error_mm\": " << 1000 * err_t[0] / std::max(1, solved[0]) << ", \"error_mrad\": "
+       << 1000 * err_r[0] / std::max(1, solved[0]) << ", \"level_error_mm\": " << 1000 * err_t[1] / std::max(1, solved[1])
+       << ", \"level_error_mrad\": " << 1000 * err_r[1] / std::max(1, solved[1]) << "}";
     first = false;
   }
   js << "]}";
@@ -604,6 +641,7 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
 int cmdBenchSlam(const std::vector<std::string>& args) {
   std::string route_file;
   bool fusion = true;
+  bool level = true;  // --no-level-motion: 6-dof tracking (TrackerParams::level_motion off)
   double gate = std::numeric_limits<double>::infinity();
   double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
   double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
@@ -621,6 +659,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
     else if (args[i] == "--no-odom-fusion") fusion = false;
+    else if (args[i] == "--no-level-motion") level = false;
     else if (args[i] == "--odom-fusion-gate")
       gate = number(i, "squared Mahalanobis distance", "a number >= 0 (e.g. 22.46, chi-square 0.999 for 6 dof)",
                     [](double x) { return x >= 0; });
@@ -660,6 +699,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     // the experiment's SLAM parameters (5 Hz, 300 ORB features, the UAV's band and map)
     acslam::experiment::Settings settings;
     settings.odom_fusion = fusion;
+    settings.level_motion = level;
     if (inlier_threshold > 0) settings.inlier_threshold = inlier_threshold;
     if (uav_inlier_threshold > 0) settings.uav_inlier_threshold = uav_inlier_threshold;
     settings.inlier_sigma_px = inlier_sigma_px;

@@ -118,6 +118,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"keyframe_translation", {&s.keyframe_translation, 0.05, 5, false}},
                {"map_rebuild_interval", {&s.map_rebuild_interval, 0, 1e6, false}},
                {"odom_fusion", {nullptr, 0, 0, false, &s.odom_fusion}},
+               {"level_motion", {nullptr, 0, 0, false, &s.level_motion}},
                {"inlier_threshold", {&s.inlier_threshold, 0.005, 1, false}},
                {"uav_inlier_threshold", {&s.uav_inlier_threshold, 0.005, 1, false}},
                {"inlier_sigma_px", {&s.inlier_sigma_px, 0, 20, false}},

@@ -17,8 +17,17 @@ Eigen::Isometry3d baseIsometry(const Pose2D& p) {
 }
 }  // namespace
 
+namespace {
+// the tracker's parameters with the camera's rotation on the base (TrackerParams::level_motion)
+TrackerParams withMounting(TrackerParams p, const Eigen::Isometry3d& base_T_camera) {
+  p.base_R_camera = base_T_camera.linear();
+  return p;
+}
+}  // namespace
+
 AgentSlam::AgentSlam(const PinholeCamera& camera, const Eigen::Isometry3d& base_T_camera, const AgentSlamParams& params)
-    : camera_(camera), base_T_camera_(base_T_camera), params_(params), orb_(params.orb), tracker_(camera, params.tracker),
+    : camera_(camera), base_T_camera_(base_T_camera), params_(params), orb_(params.orb),
+      tracker_(camera, withMounting(params.tracker, base_T_camera)),
       mapper_(params.mapper) {}
 
 void AgentSlam::insertKeyframe(const Keyframe& k, bool lazy) {

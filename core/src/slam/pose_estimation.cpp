@@ -81,7 +81,50 @@ bool kabschOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::
   return kabschFinish(k, svd, T);
 }
 
+// The level fit over n pairs by index (idx = nullptr: 0 .. n-1): a = level_R_src src, then
+// the yaw maximising sum (Rz a_i - ma) . (dst_i - md), atan2 of the horizontal cross terms, and
+// t = md - Rz ma. Degenerate when the horizontal spread of the pairs is nil.
+bool levelOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, const int* idx,
+             std::size_t n, const Eigen::Matrix3d& level_R_src, Eigen::Isometry3d* T) {
+  if (n < 2) return false;
+  auto at = [idx](std::size_t i) { return idx ? static_cast<std::size_t>(idx[i]) : i; };
+  Eigen::Vector3d ma = Eigen::Vector3d::Zero(), md = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    ma += level_R_src * src[at(i)];
+    md += dst[at(i)];
+  }
+  ma /= static_cast<double>(n);
+  md /= static_cast<double>(n);
+  double c = 0.0, s = 0.0, spread = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d a = level_R_src * src[at(i)] - ma, b = dst[at(i)] - md;
+    c += a.x() * b.x() + a.y() * b.y();
+    s += a.x() * b.y() - a.y() * b.x();
+    spread += a.x() * a.x() + a.y() * a.y();
+  }
+  if (spread < 1e-12 || std::hypot(c, s) < 1e-12) return false;
+  const double yaw = std::atan2(s, c);
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T->setIdentity();
+  T->linear() = Rz * level_R_src;
+  T->translation() = md - Rz * ma;
+  return true;
+}
+
+// The refinement (re-fit on the inliers and re-select, a few times), the RMSE and the
+// information of a RANSAC's best hypothesis; refit(idx, n, &T) is the fit on n pairs by index.
+template <class Refit>
+RigidEstimate finishRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                           const RansacParams& p, const double* per_pair, std::vector<int> best_in,
+                           Eigen::Isometry3d best_T, Refit refit);
+
 }  // namespace
+
+bool kabschLevel(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                 const Eigen::Matrix3d& level_R_src, Eigen::Isometry3d* T) {
+  if (dst.size() != src.size()) return false;
+  return levelOf(src, dst, nullptr, src.size(), level_R_src, T);
+}
 
 bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, Eigen::Isometry3d* T) {
   if (dst.size() != src.size()) return false;
@@ -111,6 +154,28 @@ RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<
   std::uniform_int_distribution<int> pick(0, n - 1);
   std::vector<int> best_in;
   Eigen::Isometry3d best_T = Eigen::Isometry3d::Identity();
+  if (p.level) {
+    // RansacParams::level: minimal samples of 2 pairs, each fitted by levelOf, judged one at a
+    // time; adaptive: stop once a sample of 2 inliers has been drawn with 99 % probability
+    int needed = p.iterations;
+    for (int it = 0; it < needed; ++it) {
+      const int sample[2] = {pick(rng), pick(rng)};
+      if (sample[0] == sample[1]) continue;
+      Eigen::Isometry3d T;
+      if (!levelOf(src, dst, sample, 2, p.level_R_src, &T)) continue;
+      if (countInliers(T, src, dst, thr2, per_pair) > static_cast<int>(best_in.size())) {
+        best_in = inliersOf(T, src, dst, thr2, per_pair);
+        best_T = T;
+        const double w = static_cast<double>(best_in.size()) / n;
+        const double miss = 1.0 - w * w;
+        if (miss <= 1e-9) break;
+        needed = std::min(p.iterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))) + 1);
+      }
+    }
+    return finishRansac(src, dst, p, per_pair, std::move(best_in), best_T, [&](const int* idx, std::size_t m, Eigen::Isometry3d* T) {
+      return levelOf(src, dst, idx, m, p.level_R_src, T);
+    });
+  }
   // Adaptive number of iterations: stop once a sample of 3 inliers has been drawn with 99 %
   // probability for the best inlier ratio so far (at most p.iterations). The hypotheses of up
   // to `batch` iterations are fitted together (their SVDs in one four-lane call) and then judged
@@ -163,6 +228,16 @@ RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<
       }
     }
   }
+  return finishRansac(src, dst, p, per_pair, std::move(best_in), best_T,
+                      [&](const int* idx, std::size_t m, Eigen::Isometry3d* T) { return kabschOf(src, dst, idx, m, T); });
+}
+
+template <class Refit>
+RigidEstimate finishRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                           const RansacParams& p, const double* per_pair, std::vector<int> best_in,
+                           Eigen::Isometry3d best_T, Refit refit) {
+  RigidEstimate best;
+  const double thr2 = p.inlier_threshold * p.inlier_threshold;
   if (static_cast<int>(best_in.size()) < std::max(3, p.min_inliers)) {
     best.inliers = best_in;
     return best;
@@ -170,7 +245,7 @@ RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<
   // Refinement: re-fit on the inliers and re-select, a few times.
   for (int r = 0; r < 3; ++r) {
     Eigen::Isometry3d T;
-    if (!kabschOf(src, dst, best_in.data(), best_in.size(), &T)) break;
+    if (!refit(best_in.data(), best_in.size(), &T)) break;
     std::vector<int> in = inliersOf(T, src, dst, thr2, per_pair);
     best_T = T;
     if (in.size() == best_in.size()) {

@@ -101,8 +101,11 @@ class System {
       for (int i = 0; i < 6; ++i) diag_[static_cast<std::size_t>(6 * k + i)] = columnStart(6 * k + i, 6 * k) + i;
   }
 
-  // H and b at the current estimate
-  void linearize(const std::vector<Eigen::Isometry3d>& nodes, const std::vector<PoseGraph::Edge>& edges) {
+  // H and b at the current estimate; basis (level graphs): the increment coordinates are
+  // basis * x, and x's tilt coordinates (3 and 4 of each node) are held at zero (their rows and
+  // columns of H are the identity's, their entries of b zero)
+  void linearize(const std::vector<Eigen::Isometry3d>& nodes, const std::vector<PoseGraph::Edge>& edges,
+                 const Mat66* basis = nullptr) {
     double* val = H_.valuePtr();
     std::fill(val, val + H_.nonZeros(), 0.0);
     b_ = Eigen::VectorXd::Zero(6 * n_);
@@ -112,6 +115,12 @@ class System {
       const Eigen::Isometry3d& Tj = nodes[static_cast<std::size_t>(e.to)];
       Mat66 Ji, Jj;
       PoseGraph::edgeJacobians(Ti, Tj, e.measurement, &Ji, &Jj);
+      if (basis) {
+        Ji = Ji * *basis;
+        Jj = Jj * *basis;
+        Ji.middleCols<2>(3).setZero();
+        Jj.middleCols<2>(3).setZero();
+      }
       const Vec6 r = PoseGraph::edgeError(Ti, Tj, e.measurement);
       const Vec6 Or = e.information * r;
       const Eigen::Matrix<double, 6, 6> OJi = e.information * Ji, OJj = e.information * Jj;
@@ -127,6 +136,11 @@ class System {
       if (eb.ij >= 0 && eb.self) add(eb.ij, Ji.transpose() * OJj + Jj.transpose() * OJi);
       else if (eb.ij >= 0) add(eb.ij, eb.from_is_row ? Mat66(Ji.transpose() * OJj) : Mat66(Jj.transpose() * OJi));
     }
+    if (basis)
+      for (int k = 0; k < n_; ++k) {
+        val[diag_[static_cast<std::size_t>(6 * k + 3)]] = 1.0;
+        val[diag_[static_cast<std::size_t>(6 * k + 4)]] = 1.0;
+      }
   }
 
   const Eigen::SparseMatrix<double>& H() const { return H_; }
@@ -186,6 +200,21 @@ int PoseGraph::addNode(const Eigen::Isometry3d& pose) {
 
 void PoseGraph::addEdge(const Edge& e) { edges_.push_back(e); }
 
+void PoseGraph::setLevelAxis(const Eigen::Vector3d& up) {
+  level_ = up.norm() > 0.0;
+  level_basis_.setIdentity();
+  if (!level_) return;
+  const Eigen::Vector3d z = up.normalized();
+  // any unit vector not parallel to z, made orthogonal to it
+  const Eigen::Vector3d seed = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d x = (seed - seed.dot(z) * z).normalized();
+  Eigen::Matrix3d Q;
+  Q.col(0) = x;
+  Q.col(1) = z.cross(x);
+  Q.col(2) = z;
+  level_basis_.bottomRightCorner<3, 3>() = Q;
+}
+
 Vec6 PoseGraph::edgeError(const Eigen::Isometry3d& Ti, const Eigen::Isometry3d& Tj, const Eigen::Isometry3d& Z) {
   return errorOf(Z.inverse() * Ti.inverse() * Tj);
 }
@@ -231,8 +260,9 @@ double PoseGraph::optimize(int iterations) {
   bool analyzed = false;
   Eigen::SparseMatrix<double> A;
   std::vector<Eigen::Isometry3d> trial;
+  const Mat66* basis = level_ ? &level_basis_ : nullptr;
   for (int it = 0; it < iterations; ++it) {
-    sys.linearize(nodes_, edges_);
+    sys.linearize(nodes_, edges_, basis);
     bool improved = false;
     for (int tries = 0; tries < 8 && !improved; ++tries) {
       sys.damped(lambda, &A);
@@ -247,7 +277,10 @@ double PoseGraph::optimize(int iterations) {
       }
       const Eigen::VectorXd dx = solver.solve(-sys.b());
       trial = nodes_;
-      for (std::size_t i = 1; i < trial.size(); ++i) trial[i] = retract(trial[i], dx.segment<6>(6 * static_cast<int>(i - 1)));
+      for (std::size_t i = 1; i < trial.size(); ++i) {
+        const Vec6 d = dx.segment<6>(6 * static_cast<int>(i - 1));
+        trial[i] = retract(trial[i], basis ? Vec6(*basis * d) : d);
+      }
       std::swap(trial, nodes_);
       const double c = chi2();
       if (c < current) {
@@ -269,7 +302,7 @@ double PoseGraph::optimize(int iterations) {
 Matrix6d PoseGraph::marginalCovariance(int i) const {
   if (i <= 0 || static_cast<std::size_t>(i) >= nodes_.size()) return Matrix6d::Zero();
   System sys(nodes_.size(), edges_);
-  sys.linearize(nodes_, edges_);
+  sys.linearize(nodes_, edges_, level_ ? &level_basis_ : nullptr);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(sys.H());
   if (solver.info() != Eigen::Success) return Matrix6d::Constant(std::numeric_limits<double>::infinity());
   Matrix6d cov;
@@ -278,6 +311,12 @@ Matrix6d PoseGraph::marginalCovariance(int i) const {
     e(6 * (i - 1) + k) = 1.0;
     const Eigen::VectorXd x = solver.solve(e);
     cov.col(k) = x.segment<6>(6 * (i - 1));
+  }
+  if (level_) {
+    // the tilt coordinates are fixed: no variance, and back to the [t, theta] coordinates
+    cov.middleRows<2>(3).setZero();
+    cov.middleCols<2>(3).setZero();
+    cov = level_basis_ * cov * level_basis_.transpose();
   }
   return cov;
 }

@@ -11,7 +11,21 @@ double angleOf(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); 
 
 }  // namespace
 
-Tracker::Tracker(const PinholeCamera& camera, const TrackerParams& params) : camera_(camera), params_(params) {}
+Tracker::Tracker(const PinholeCamera& camera, const TrackerParams& params) : camera_(camera), params_(params) {
+  if (params_.level_motion) {
+    world_T_camera_.linear() = params_.base_R_camera;
+    graph_.setLevelAxis(params_.base_R_camera.row(2).transpose());  // the world's z in the camera frame
+  }
+}
+
+Eigen::Isometry3d Tracker::levelled(const Eigen::Isometry3d& T) const {
+  const Eigen::Matrix3d R = T.linear() * params_.base_R_camera.transpose();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                 params_.base_R_camera;
+  out.translation() = T.translation();
+  return out;
+}
 
 RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches,
                                        const Eigen::Isometry3d* predicted) const {
@@ -37,6 +51,8 @@ RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame
   if (pairs.empty()) pairs = matchOrb(k.frame.descriptors, frame.descriptors, params_.match_ratio, params_.match_max_distance);
   RansacParams rp = params_.ransac;
   rp.min_inliers = params_.min_inliers;
+  rp.level = params_.level_motion;
+  rp.level_R_src = params_.base_R_camera;
   // depth-scaled thresholds (RansacParams::depth_noise > 0): one per pair, from both depths
   const bool scaled = rp.depth_noise > 0.0;
   auto s2 = [&](double z) { return std::pow(rp.depth_noise * z * z, 2) + 2.0 * std::pow(rp.pixel_sigma * z, 2); };
@@ -184,6 +200,7 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
       const double d2 = toward.dot(*odom_info * L.solve(Lv * toward));
       if (step.allFinite() && std::isfinite(d2) && d2 <= params_.odom_fusion_gate) {
         est.T = PoseGraph::retract(est.T, step);
+        if (params_.level_motion) est.T = levelled(est.T);
         ++fused_frames_;
       } else {
         ++gated_frames_;

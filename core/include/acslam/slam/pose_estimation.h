@@ -31,6 +31,16 @@ struct RansacParams {
   // acslam/slam/svd3.h). The result is the same for every value: each hypothesis is judged in
   // order as if alone (1 is the one-at-a-time reference of the tests).
   int hypothesis_batch = 4;
+  // Level motion (4 degrees of freedom instead of 6): T's rotation is a turn about dst's z axis
+  // after level_R_src, T = [Rz(yaw) level_R_src, t], where level_R_src takes src's axes into a
+  // frame whose z axis is dst's (a camera's rotation on a level base when dst is a z-up world:
+  // a ground robot on a flat floor, a UAV whose attitude the flight controller levels). Minimal
+  // samples of 2 points, each fitted in closed form (yaw of the horizontal cross-covariance,
+  // translation of the means); the refinement is the same closed form on all inliers. Roll and
+  // pitch noise of the depth no longer tilts the estimate, and with it the lateral translation
+  // a tilt couples to at depth z (z times the tilt).
+  bool level = false;
+  Eigen::Matrix3d level_R_src = Eigen::Matrix3d::Identity();
 };
 
 struct RigidEstimate {
@@ -47,6 +57,10 @@ struct RigidEstimate {
 
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                                   const RansacParams& params = {});
+// T = [Rz(yaw) level_R_src, t] minimising sum |T * src_i - dst_i|^2 (the level fit of
+// RansacParams::level, closed form); false when the points' horizontal spread is degenerate.
+bool kabschLevel(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                 const Eigen::Matrix3d& level_R_src, Eigen::Isometry3d* T);
 // The same with a squared threshold per correspondence (thr2[i] for pair i; params'
 // inlier_threshold is then unused).
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,

@@ -29,6 +29,13 @@ class PoseGraph {
   const std::vector<Eigen::Isometry3d>& nodes() const { return nodes_; }
   const std::vector<Edge>& edges() const { return edges_; }
   void setNode(int i, const Eigen::Isometry3d& pose) { nodes_.at(static_cast<std::size_t>(i)) = pose; }
+  // Level poses (4 degrees of freedom, the tracker's level_motion): every node's rotation may
+  // turn only about `up`, the world's vertical axis in the node's own frame (the same for every
+  // node: the camera's mounting on a level base). The optimisation then moves a node by a
+  // translation and a turn about that axis (the tilt coordinates of its increment are held at
+  // zero), so level nodes stay level; their marginal covariance has no tilt. Call before
+  // optimising; a zero vector turns it off.
+  void setLevelAxis(const Eigen::Vector3d& up);
 
   // Sum over edges of e^T Omega e.
   double chi2() const;
@@ -49,6 +56,10 @@ class PoseGraph {
  private:
   std::vector<Eigen::Isometry3d> nodes_;
   std::vector<Edge> edges_;
+  // level: increment coordinates [dt; a, b, c] -> [dt; Q (a, b, c)], Q's third column the up
+  // axis; a and b (the tilt) are held at zero
+  bool level_ = false;
+  Matrix6d level_basis_ = Matrix6d::Identity();
 };
 
 }  // namespace acslam

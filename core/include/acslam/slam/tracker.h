@@ -80,6 +80,14 @@ struct TrackerParams {
   bool odom_fusion = true;
   double visual_information_scale = 1.0;
   double odom_fusion_gate = std::numeric_limits<double>::infinity();
+  // Level motion: the camera moves on a level base (a ground robot on a flat floor, a UAV whose
+  // flight controller holds it level), so every camera pose is [Rz(yaw) base_R_camera, t] in
+  // the z-up world: 4 degrees of freedom (x, y, z, yaw). Pose estimation is RANSAC's level fit
+  // (RansacParams::level), fused poses are levelled again (the fusion's step is 6-dof), and a
+  // first frame without odometry starts the world level at the camera (identity otherwise).
+  // base_R_camera: the camera's rotation on the base (AgentSlam sets it from its mounting).
+  bool level_motion = false;
+  Eigen::Matrix3d base_R_camera = Eigen::Matrix3d::Identity();
 };
 
 struct Keyframe {
@@ -136,6 +144,8 @@ class Tracker {
   RigidEstimate estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches,
                                 const Eigen::Isometry3d* predicted = nullptr) const;
   bool plausible(const Eigen::Isometry3d& est, const Eigen::Isometry3d& predicted) const;
+  // The level pose of the same yaw and position (level_motion): [Rz(yaw) base_R_camera, t].
+  Eigen::Isometry3d levelled(const Eigen::Isometry3d& T) const;
   void addKeyframe(const RgbdFrame& frame, const Eigen::Isometry3d& pose, PoseGraphEdge::Type type, const Matrix6d& info);
   // Tries to close a loop from the newest keyframe; true if the graph was optimised.
   bool closeLoop();

@@ -26,6 +26,9 @@ struct Settings {
   double keyframe_translation = 0.25;
   double map_rebuild_interval = 120.0;  // s between map rebuilds after loop closures (AgentSlamParams::rebuild_min_interval)
   bool odom_fusion = true;         // the tracker fuses each frame with the odometry (TrackerParams)
+  // the tracker estimates level poses, 4 degrees of freedom (TrackerParams::level_motion): the
+  // ground robots drive on a flat floor, the UAV flies level
+  bool level_motion = true;
   // RANSAC inlier threshold of the tracker (RansacParams::inlier_threshold, m) for the ground
   // robots and for the UAVs, whose points lie 2.5 - 5 m below the camera
   double inlier_threshold = 0.04, uav_inlier_threshold = 0.04;
