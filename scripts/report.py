@@ -311,6 +311,12 @@ def t90(run):
     return None if v is None else float(v)
 
 
+def ground_ate(run):
+    """The mean ATE RMSE of a run's ground robots (m)."""
+    values = [run.summary["ate_rmse_m"][x] for x in run.robots if x in run.summary.get("ate_rmse_m", {})]
+    return sum(values) / len(values) if values else float("nan")
+
+
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
@@ -350,6 +356,23 @@ def write_report(root, runs, failed, worlds, methods, out_dir, figures):
                         + [fmt([sum(r.summary["relocalizations"].get(x, 0) for x in robots) for r in rs], 1)])
     nrob = max((len(r.robots) for r in runs), default=0)
     md.append(table(["world", "method"] + ["robot %d" % k for k in range(nrob)] + ["per run"], rows))
+    md.append("## Trajectory error per run and agent\n")
+    md.append("ATE RMSE (m) of each agent's SLAM pose against the truth over the run (`ate_rmse_m` of "
+              "summary.json: the pose the agent acted on, online, no alignment); `ground` is the mean of the "
+              "ground robots' in each run.\n")
+    rows = []
+    agents = []
+    for r in runs:
+        for a in r.summary.get("ate_rmse_m", {}):
+            if a not in agents:
+                agents.append(a)
+    for w in worlds:
+        for m in methods:
+            rs = by(runs, w, m)
+            if rs:
+                rows.append([w, m] + [fmt([r.summary["ate_rmse_m"][a] for r in rs if a in r.summary["ate_rmse_m"]], 3)
+                                      for a in agents] + [fmt([ground_ate(r) for r in rs], 3)])
+    md.append(table(["world", "method"] + agents + ["ground"], rows))
     checkpoints = [c for c in CHECKPOINTS if c <= duration + 1e-6] or [duration]
     for col, label in (("coverage_ground_pct", "the ground robots"), ("coverage_pct", "all agents")):
         md.append("## Coverage (%%) of %s at %s\n" % (label, " / ".join("%g min" % (c / 60) for c in checkpoints)))
@@ -385,7 +408,8 @@ def write_report(root, runs, failed, worlds, methods, out_dir, figures):
     metrics = [("coverage ground, end (%)", lambda r: r.at("coverage_ground_pct", checkpoints[-1])),
                ("T90 ground (s)", lambda r: t90(r) if t90(r) is not None else float(r.summary["duration_s"])),
                ("SSIM", lambda r: r.summary["map_quality"]["ssim"]),
-               ("re-localizations per run", lambda r: sum(r.summary["relocalizations"].get(x, 0) for x in r.robots))]
+               ("re-localizations per run", lambda r: sum(r.summary["relocalizations"].get(x, 0) for x in r.robots)),
+               ("ATE ground (m)", ground_ate)]
     rows = []
     for w in worlds:
         for a_i, a in enumerate(methods):

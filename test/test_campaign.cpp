@@ -62,7 +62,8 @@ TEST(Campaign, TinyCampaignReportAndResume) {
     EXPECT_TRUE(fileExists(dir + "/report/" + f)) << f;
   const std::string md = readFile(dir + "/report/report.md");
   for (const char* part : {"## Map quality", "## Re-localizations per run and robot", "## Coverage (%) of the ground robots at 1 min",
-                           "## Time to 90 % ground coverage", "| two_rooms | ours - dcm | SSIM | 2 |", "| two_rooms | ours | 2 | 0 | 1,2 |"})
+                           "## Time to 90 % ground coverage", "| two_rooms | ours - dcm | SSIM | 2 |", "| two_rooms | ours | 2 | 0 | 1,2 |",
+                           "## Trajectory error per run and agent", "| two_rooms | ours - dcm | ATE ground (m) | 2 |"})
     EXPECT_TRUE(has(md, part)) << part << "\n" << md;
 
   // again: nothing to run, the finished runs untouched

@@ -211,6 +211,16 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   long rows = 0;
   while (std::getline(tr, line)) ++rows;
   EXPECT_EQ(rows, 3 * 150);  // 5 Hz for 30 s, three agents
+  // the merged map next to the ground truth: two panels of the same size (a 24 px title row, an
+  // 8 px gap), each with free (white) and occupied (black) cells
+  const cv::Mat both = cv::imread(out + "/merged_vs_truth.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(both.empty());
+  ASSERT_EQ((both.cols - 8) % 2, 0);
+  const int panel = (both.cols - 8) / 2;
+  for (const cv::Mat& half : {both(cv::Rect(0, 24, panel, both.rows - 24)), both(cv::Rect(panel + 8, 24, panel, both.rows - 24))}) {
+    EXPECT_GT(cv::countNonZero(half == 255), 1000);
+    EXPECT_GT(cv::countNonZero(half == 0), 100);
+  }
   for (const char* bad : {"--odom-fusion-gate x", "--odom-fusion-gate -1", "--odom-fusion-gate", "--uav-inlier-threshold 0",
                           "--uav-inlier-threshold 2", "--uav-inlier-threshold", "--uav-heading sideways", "--inlier-threshold -0.1",
                           "--inlier-sigma-px 0"}) {

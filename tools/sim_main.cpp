@@ -856,6 +856,26 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::cout << "wall " << std::setprecision(2) << wall << " s (sim + SLAM + mapping), real-time factor " << o.duration / wall
             << "; peak RSS " << peakRssMb() << " MB\n";
   cv::imwrite(o.out + "/merged_map.png", acslam::renderMap(merged, 2));
+  {
+    // the merged map resampled on the ground truth's cells (world frame, through robot_0's known
+    // start pose; no registration), next to the ground truth, at the same scale
+    acslam::GridMap in_world(gt.width(), gt.height(), gt.resolution(), gt.origin());
+    const double c = std::cos(r0.yaw), s = std::sin(r0.yaw);
+    for (int y = 0; y < gt.height(); ++y)
+      for (int x = 0; x < gt.width(); ++x) {
+        const acslam::Point2D w = gt.cellCenter(x, y);
+        const double dx = w.x - r0.x, dy = w.y - r0.y;
+        acslam::Cell m;
+        if (merged.worldToCell({c * dx + s * dy, -s * dx + c * dy}, &m)) in_world.set(x, y, merged.at(m));
+      }
+    const cv::Mat left = acslam::renderMap(in_world, 2), right = acslam::renderMap(gt, 2);
+    cv::Mat both(left.rows + 24, left.cols + right.cols + 8, left.type(), cv::Scalar::all(255));
+    left.copyTo(both(cv::Rect(0, 24, left.cols, left.rows)));
+    right.copyTo(both(cv::Rect(left.cols + 8, 24, right.cols, right.rows)));
+    cv::putText(both, "merged SLAM map", {4, 17}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar::all(0), 1, cv::LINE_AA);
+    cv::putText(both, "ground truth", {left.cols + 12, 17}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar::all(0), 1, cv::LINE_AA);
+    cv::imwrite(o.out + "/merged_vs_truth.png", both);
+  }
   std::cout << "BENCH {\"bench\": \"slam\", \"world\": \"" << jsonEscape(world->spec.name) << "\", \"sim_s\": "
             << o.duration << ", \"wall_s\": " << wall << ", \"rtf\": " << o.duration / wall << ", \"ate_rmse_m\": " << ate
             << "], \"ate_rmse_no_lc_m\": " << ate_no << "], \"ate_kf_rmse_m\": " << ate_kf << "], \"ate_kf_rmse_no_lc_m\": " << ate_kf_no
