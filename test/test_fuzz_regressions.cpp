@@ -203,7 +203,8 @@ TEST(ExperimentSettings, EverySurveySettingIsInTheSurveyKey) {
   std::stringstream list(err.substr(open + 11, close - open - 11));
   for (std::string k; std::getline(list, k, ',');) keys.push_back(k.substr(k.find_first_not_of(' ')));
   ASSERT_GE(keys.size(), 15u) << err;
-  const std::set<std::string> not_read = {"control_rate", "sample_period"};  // the ground robots' loop, the CSV
+  // the ground robots' loop, the CSV, the ground robots' camera height
+  const std::set<std::string> not_read = {"control_rate", "sample_period", "ground_fixed_height"};
   const acslam::experiment::Settings d = acslam::experiment::parseSettings(YAML::Load("experiment: {}"), "m.yaml");
   const std::string base = acslam::experiment::surveySettingsKey(d);
   for (const std::string& k : keys) {
@@ -250,6 +251,19 @@ TEST(ExperimentSettings, InlierThresholdsReachTheirAgentsAndTheUavHeadingParses)
   EXPECT_EQ(acslam::experiment::slamParams(u, d, {}).tracker.ransac.inlier_threshold, acslam::RansacParams().inlier_threshold);
   EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  uav_inlier_threshold: 0\n"), "m.yaml"); }),
             "m.yaml: line 2: experiment.uav_inlier_threshold = '0': out of range [0.005, 1]");
+  // the tracker's thresholds and the ground robots' fixed height
+  const acslam::experiment::Settings t = acslam::experiment::parseSettings(
+      YAML::Load("experiment:\n  min_inliers: 12\n  reloc_min_inliers: 15\n  ground_fixed_height: true\n"), "m.yaml");
+  EXPECT_EQ(acslam::experiment::slamParams(g, t, {}).tracker.min_inliers, 12);
+  EXPECT_EQ(acslam::experiment::slamParams(u, t, {}).tracker.reloc_min_inliers, 15);
+  EXPECT_TRUE(acslam::experiment::slamParams(g, t, {}).tracker.fixed_height);
+  EXPECT_FALSE(acslam::experiment::slamParams(u, t, {}).tracker.fixed_height);
+  EXPECT_FALSE(acslam::experiment::slamParams(g, d, {}).tracker.fixed_height);
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.min_inliers, acslam::TrackerParams().min_inliers);
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.reloc_min_inliers, acslam::TrackerParams().reloc_min_inliers);
+  EXPECT_NE(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  min_inliers: 2\n"), "m.yaml"); })
+                .find("experiment.min_inliers = '2'"),
+            std::string::npos);
   EXPECT_NE(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  uav_hold_heading: sideways\n"), "m.yaml"); })
                 .find("experiment.uav_hold_heading"),
             std::string::npos);

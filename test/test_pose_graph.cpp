@@ -311,3 +311,64 @@ TEST(PoseGraph, LevelAxisKeepsLevelPosesLevelAtTheLevelOptimum) {
   EXPECT_GT(cov(0, 0), 1e-8);
   RecordProperty("free_tilt_urad", static_cast<int>(1e6 * free_tilt));
 }
+
+// fixed_height: the same kind of level loop with height errors in its measurements; with the
+// height held every node keeps its height and stays level, the gradient along the three
+// remaining directions (x, y and the turn about `up`) vanishes, and the marginal covariance has
+// no height variance; the 4-dof graph moves the heights.
+TEST(PoseGraph, FixedHeightHoldsEveryNodesHeight) {
+  const Eigen::Matrix3d M = mounting();
+  const Eigen::Vector3d up = M.row(2).transpose();
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const int n = 12;
+  const double h = 0.3;
+  std::vector<Eigen::Isometry3d> truth;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    truth.push_back(levelPose(M, 2 * std::sin(a), 2 - 2 * std::cos(a), h, a));
+  }
+  auto measured = [&](int a, int b) {
+    Eigen::Isometry3d Tb = truth[static_cast<std::size_t>(b)];
+    Tb.linear() = Eigen::AngleAxisd(0.02 * noise(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * Tb.linear();
+    Tb.translation() += Eigen::Vector3d(0.03 * noise(rng), 0.03 * noise(rng), 0.02 * noise(rng));
+    return Eigen::Isometry3d(truth[static_cast<std::size_t>(a)].inverse() * Tb);
+  };
+  PoseGraph fixed;
+  for (int i = 0; i < n; ++i) fixed.addNode(truth[static_cast<std::size_t>(i)]);  // at the true height
+  for (int i = 1; i < n; ++i) fixed.addEdge({i - 1, i, measured(i - 1, i), pointInformation(rng), false});
+  fixed.addEdge({n - 1, 0, measured(n - 1, 0), 4 * pointInformation(rng), true});
+  PoseGraph four = fixed;
+  fixed.setLevelAxis(up, true);
+  four.setLevelAxis(up);
+  const double before = fixed.chi2();
+  EXPECT_LT(fixed.optimize(50), before);
+  four.optimize(50);
+  double max_dz = 0, four_dz = 0;
+  for (int i = 0; i < n; ++i) {
+    max_dz = std::max(max_dz, std::fabs(fixed.nodes()[static_cast<std::size_t>(i)].translation().z() - h));
+    four_dz = std::max(four_dz, std::fabs(four.nodes()[static_cast<std::size_t>(i)].translation().z() - h));
+    EXPECT_LT(tiltOf(fixed.nodes()[static_cast<std::size_t>(i)], M), 1e-9) << i;
+  }
+  EXPECT_LT(max_dz, 1e-12);
+  EXPECT_GT(four_dz, 1e-3) << "the 4-dof graph moves the heights (else the test shows nothing)";
+  double max_grad = 0;
+  const double step = 1e-6;
+  for (int i = 1; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+      // the horizontal translations in the node's frame, and the turn about `up`
+      const Eigen::Matrix3d R = fixed.nodes()[static_cast<std::size_t>(i)].linear();
+      if (k == 0) d.head<3>() = step * R.transpose() * Eigen::Vector3d::UnitX();
+      else if (k == 1) d.head<3>() = step * R.transpose() * Eigen::Vector3d::UnitY();
+      else d.tail<3>() = step * up;
+      PoseGraph p = fixed, m = fixed;
+      p.setNode(i, PoseGraph::retract(fixed.nodes()[static_cast<std::size_t>(i)], d));
+      m.setNode(i, PoseGraph::retract(fixed.nodes()[static_cast<std::size_t>(i)], -d));
+      max_grad = std::max(max_grad, std::fabs(p.chi2() - m.chi2()) / (2 * step));
+    }
+  EXPECT_LT(max_grad, 1e-7 * before / 0.03) << "the gradient along the free directions";
+  const Matrix6d cov = fixed.marginalCovariance(n - 1);
+  EXPECT_LT(std::fabs(up.dot(cov.topLeftCorner<3, 3>() * up)), 1e-12);
+  EXPECT_GT((cov.topLeftCorner<3, 3>().trace()), 1e-8);
+}

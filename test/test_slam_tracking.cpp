@@ -160,6 +160,20 @@ TEST(PoseEstimation, LevelFitAndRansacOnAKnownLevelMotion) {
   EXPECT_LT(tilt(r.T), 1e-12);
   EXPECT_TRUE(r.information.isApprox(estimateRigidRansac(src, dst).information, 1e-6))
       << "the same information as the 6-dof estimate of the same inliers";
+  // a fixed height: the fit keeps the yaw and horizontal position and takes the given z; RANSAC
+  // with the true height finds the motion through the outliers
+  std::vector<Eigen::Vector3d> clean_s(src.begin() + 30, src.end()), clean_d(dst.begin() + 30, dst.end());
+  Eigen::Isometry3d H;
+  ASSERT_TRUE(kabschLevel(clean_s, clean_d, M, &H, 4.5));
+  EXPECT_EQ(H.translation().z(), 4.5);
+  EXPECT_LT((H.linear() - T.linear()).norm(), 1e-9);
+  EXPECT_LT((H.translation().head<2>() - T.translation().head<2>()).norm(), 1e-9);
+  p.level_z = T.translation().z();
+  const RigidEstimate h = estimateRigidRansac(src, dst, p);
+  ASSERT_TRUE(h.ok);
+  EXPECT_EQ(h.T.translation().z(), T.translation().z());
+  EXPECT_LT((h.T.matrix() - T.matrix()).norm(), 1e-6);
+  EXPECT_EQ(h.inliers.size(), r.inliers.size());
 }
 
 // Why the UAV tracks level: from 5 m the floor's depth noise (k z^2, 3 cm) tilts a 6-dof
@@ -640,7 +654,11 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   // through the fusion and the loop closures' optimisation
   level.level_motion = true;
   level.base_R_camera = base_T_cam.linear();
-  Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without), lv(cameraOf(spec), level);
+  // and a fourth that also keeps the camera's height (fixed_height: 3-dof)
+  TrackerParams planar = level;
+  planar.fixed_height = true;
+  planar.camera_height = base_T_cam.translation().z();
+  Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without), lv(cameraOf(spec), level), fh(cameraOf(spec), planar);
   OrbExtractor orb;
   Eigen::Isometry3d truth_cam = Eigen::Isometry3d::Identity();
   Pose2D last_odom = sim.odometry(0);
@@ -654,6 +672,7 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
     // the level tracker fuses the odometry too (the fusion's 6-dof step is levelled again)
     const Matrix6d info = odometryIncrementInformation(last_odom, o, base_T_cam, AgentSlamParams::OdometryNoiseModel{});
     lv.track(rf, &odom_T_cam, &info);
+    fh.track(rf, &odom_T_cam, &info);
     last_odom = o;
     const sim::BodyState s = sim.truth(0);
     truth_cam = basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam;
@@ -673,6 +692,18 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
     tilt = std::max(tilt, std::hypot(A(0, 2), A(1, 2)));
   }
   EXPECT_LT(tilt, 1e-9) << "a keyframe of the level tracker tilted";
+  EXPECT_GE(fh.loopClosures(), 1);
+  double dz = 0, fh_tilt = 0;
+  for (const Keyframe& k : fh.keyframes()) {
+    dz = std::max(dz, std::fabs(k.world_T_camera.translation().z() - planar.camera_height));
+    const Eigen::Matrix3d A = k.world_T_camera.linear() * base_T_cam.linear().transpose();
+    fh_tilt = std::max(fh_tilt, std::hypot(A(0, 2), A(1, 2)));
+  }
+  EXPECT_LT(dz, 1e-12) << "a keyframe of the fixed-height tracker changed its height";
+  EXPECT_LT(fh_tilt, 1e-9);
+  double lv_dz = 0;
+  for (const Keyframe& k : lv.keyframes()) lv_dz = std::max(lv_dz, std::fabs(k.world_T_camera.translation().z() - planar.camera_height));
+  EXPECT_GT(lv_dz, 1e-4) << "the 4-dof tracker's heights vary (else the fixed height shows nothing)";
   RecordProperty("end_error_level_mm", static_cast<int>(1000 * e_lv));
   RecordProperty("loop_closures", lc.loopClosures());
   RecordProperty("end_error_lc_mm", static_cast<int>(1000 * e_lc));

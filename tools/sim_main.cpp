@@ -642,6 +642,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::string route_file;
   bool fusion = true;
   bool level = true;  // --no-level-motion: 6-dof tracking (TrackerParams::level_motion off)
+  bool fixed_height = false;  // --ground-fixed-height: the ground robots' cameras keep their height (3-dof)
+  int min_inliers = 0, reloc_min_inliers = 0;  // 0: the experiment's defaults (Settings)
   double gate = std::numeric_limits<double>::infinity();
   double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
   double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
@@ -660,6 +662,11 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     if (args[i] == "--route" && i + 1 < args.size()) route_file = args[++i];
     else if (args[i] == "--no-odom-fusion") fusion = false;
     else if (args[i] == "--no-level-motion") level = false;
+    else if (args[i] == "--ground-fixed-height") fixed_height = true;
+    else if (args[i] == "--min-inliers")
+      min_inliers = static_cast<int>(number(i, "inliers", "a whole number in [3, 1000]", [](double x) { return x >= 3 && x <= 1000 && x == std::floor(x); }));
+    else if (args[i] == "--reloc-min-inliers")
+      reloc_min_inliers = static_cast<int>(number(i, "inliers", "a whole number in [3, 1000]", [](double x) { return x >= 3 && x <= 1000 && x == std::floor(x); }));
     else if (args[i] == "--odom-fusion-gate")
       gate = number(i, "squared Mahalanobis distance", "a number >= 0 (e.g. 22.46, chi-square 0.999 for 6 dof)",
                     [](double x) { return x >= 0; });
@@ -700,6 +707,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     acslam::experiment::Settings settings;
     settings.odom_fusion = fusion;
     settings.level_motion = level;
+    settings.ground_fixed_height = fixed_height;
+    if (min_inliers > 0) settings.min_inliers = min_inliers;
+    if (reloc_min_inliers > 0) settings.reloc_min_inliers = reloc_min_inliers;
     if (inlier_threshold > 0) settings.inlier_threshold = inlier_threshold;
     if (uav_inlier_threshold > 0) settings.uav_inlier_threshold = uav_inlier_threshold;
     settings.inlier_sigma_px = inlier_sigma_px;

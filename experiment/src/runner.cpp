@@ -210,6 +210,9 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const si
   p.tracker.kf_translation = st.keyframe_translation;  // (a UAV's is set below)
   p.tracker.odom_fusion = st.odom_fusion;
   p.tracker.level_motion = st.level_motion;
+  p.tracker.fixed_height = st.ground_fixed_height && r.type == AgentType::Ground;  // a UAV's altitude is estimated
+  p.tracker.min_inliers = st.min_inliers;
+  p.tracker.reloc_min_inliers = st.reloc_min_inliers;
   p.tracker.ransac.inlier_threshold = r.type == AgentType::Uav ? st.uav_inlier_threshold : st.inlier_threshold;
   if (st.inlier_sigma_px > 0) {
     p.tracker.ransac.depth_noise = r.camera.depth_noise;

@@ -108,6 +108,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"stop_distance", {&f.stop_distance, 0, 5, false}},
                {"slow_distance", {&f.slow_distance, 0, 10, false}}});
   double features = s.orb_features, levels = s.orb_levels, fast = s.orb_fast_threshold;
+  double min_inliers = s.min_inliers, reloc_min_inliers = s.reloc_min_inliers;
   readSection(root, file, "experiment",
               {{"control_rate", {&s.control_rate, 1, 100, false}},
                {"slam_rate", {&s.slam_rate, 0.5, 10, false}},
@@ -119,6 +120,9 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"map_rebuild_interval", {&s.map_rebuild_interval, 0, 1e6, false}},
                {"odom_fusion", {nullptr, 0, 0, false, &s.odom_fusion}},
                {"level_motion", {nullptr, 0, 0, false, &s.level_motion}},
+               {"ground_fixed_height", {nullptr, 0, 0, false, &s.ground_fixed_height}},
+               {"min_inliers", {&min_inliers, 3, 1000, true}},
+               {"reloc_min_inliers", {&reloc_min_inliers, 3, 1000, true}},
                {"inlier_threshold", {&s.inlier_threshold, 0.005, 1, false}},
                {"uav_inlier_threshold", {&s.uav_inlier_threshold, 0.005, 1, false}},
                {"inlier_sigma_px", {&s.inlier_sigma_px, 0, 20, false}},
@@ -130,6 +134,8 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
   s.orb_features = static_cast<int>(features);
   s.orb_levels = static_cast<int>(levels);
   s.orb_fast_threshold = static_cast<int>(fast);
+  s.min_inliers = static_cast<int>(min_inliers);
+  s.reloc_min_inliers = static_cast<int>(reloc_min_inliers);
   if (f.slow_distance < f.stop_distance)
     throw ConfigError(file, "executor.slow_distance must be >= executor.stop_distance");
   return s;

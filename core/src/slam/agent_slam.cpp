@@ -18,9 +18,11 @@ Eigen::Isometry3d baseIsometry(const Pose2D& p) {
 }  // namespace
 
 namespace {
-// the tracker's parameters with the camera's rotation on the base (TrackerParams::level_motion)
+// the tracker's parameters with the camera's mounting on the base (TrackerParams::level_motion,
+// fixed_height)
 TrackerParams withMounting(TrackerParams p, const Eigen::Isometry3d& base_T_camera) {
   p.base_R_camera = base_T_camera.linear();
+  p.camera_height = base_T_camera.translation().z();  // the world is the odometry frame, on the floor
   return p;
 }
 }  // namespace

@@ -83,9 +83,10 @@ bool kabschOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::
 
 // The level fit over n pairs by index (idx = nullptr: 0 .. n-1): a = level_R_src src, then
 // the yaw maximising sum (Rz a_i - ma) . (dst_i - md), atan2 of the horizontal cross terms, and
-// t = md - Rz ma. Degenerate when the horizontal spread of the pairs is nil.
+// t = md - Rz ma (its z replaced by level_z unless NaN). Degenerate when the horizontal spread
+// of the pairs is nil.
 bool levelOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, const int* idx,
-             std::size_t n, const Eigen::Matrix3d& level_R_src, Eigen::Isometry3d* T) {
+             std::size_t n, const Eigen::Matrix3d& level_R_src, double level_z, Eigen::Isometry3d* T) {
   if (n < 2) return false;
   auto at = [idx](std::size_t i) { return idx ? static_cast<std::size_t>(idx[i]) : i; };
   Eigen::Vector3d ma = Eigen::Vector3d::Zero(), md = Eigen::Vector3d::Zero();
@@ -108,6 +109,7 @@ bool levelOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::V
   T->setIdentity();
   T->linear() = Rz * level_R_src;
   T->translation() = md - Rz * ma;
+  if (!std::isnan(level_z)) T->translation().z() = level_z;
   return true;
 }
 
@@ -121,9 +123,9 @@ RigidEstimate finishRansac(const std::vector<Eigen::Vector3d>& src, const std::v
 }  // namespace
 
 bool kabschLevel(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
-                 const Eigen::Matrix3d& level_R_src, Eigen::Isometry3d* T) {
+                 const Eigen::Matrix3d& level_R_src, Eigen::Isometry3d* T, double level_z) {
   if (dst.size() != src.size()) return false;
-  return levelOf(src, dst, nullptr, src.size(), level_R_src, T);
+  return levelOf(src, dst, nullptr, src.size(), level_R_src, level_z, T);
 }
 
 bool kabsch(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst, Eigen::Isometry3d* T) {
@@ -162,7 +164,7 @@ RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<
       const int sample[2] = {pick(rng), pick(rng)};
       if (sample[0] == sample[1]) continue;
       Eigen::Isometry3d T;
-      if (!levelOf(src, dst, sample, 2, p.level_R_src, &T)) continue;
+      if (!levelOf(src, dst, sample, 2, p.level_R_src, p.level_z, &T)) continue;
       if (countInliers(T, src, dst, thr2, per_pair) > static_cast<int>(best_in.size())) {
         best_in = inliersOf(T, src, dst, thr2, per_pair);
         best_T = T;
@@ -173,7 +175,7 @@ RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<
       }
     }
     return finishRansac(src, dst, p, per_pair, std::move(best_in), best_T, [&](const int* idx, std::size_t m, Eigen::Isometry3d* T) {
-      return levelOf(src, dst, idx, m, p.level_R_src, T);
+      return levelOf(src, dst, idx, m, p.level_R_src, p.level_z, T);
     });
   }
   // Adaptive number of iterations: stop once a sample of 3 inliers has been drawn with 99 %

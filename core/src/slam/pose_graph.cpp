@@ -105,7 +105,7 @@ class System {
   // basis * x, and x's tilt coordinates (3 and 4 of each node) are held at zero (their rows and
   // columns of H are the identity's, their entries of b zero)
   void linearize(const std::vector<Eigen::Isometry3d>& nodes, const std::vector<PoseGraph::Edge>& edges,
-                 const Mat66* basis = nullptr) {
+                 const Mat66* basis = nullptr, bool hold_height = false) {
     double* val = H_.valuePtr();
     std::fill(val, val + H_.nonZeros(), 0.0);
     b_ = Eigen::VectorXd::Zero(6 * n_);
@@ -120,6 +120,10 @@ class System {
         Jj = Jj * *basis;
         Ji.middleCols<2>(3).setZero();
         Jj.middleCols<2>(3).setZero();
+        if (hold_height) {
+          Ji.col(2).setZero();
+          Jj.col(2).setZero();
+        }
       }
       const Vec6 r = PoseGraph::edgeError(Ti, Tj, e.measurement);
       const Vec6 Or = e.information * r;
@@ -140,6 +144,7 @@ class System {
       for (int k = 0; k < n_; ++k) {
         val[diag_[static_cast<std::size_t>(6 * k + 3)]] = 1.0;
         val[diag_[static_cast<std::size_t>(6 * k + 4)]] = 1.0;
+        if (hold_height) val[diag_[static_cast<std::size_t>(6 * k + 2)]] = 1.0;
       }
   }
 
@@ -200,8 +205,9 @@ int PoseGraph::addNode(const Eigen::Isometry3d& pose) {
 
 void PoseGraph::addEdge(const Edge& e) { edges_.push_back(e); }
 
-void PoseGraph::setLevelAxis(const Eigen::Vector3d& up) {
+void PoseGraph::setLevelAxis(const Eigen::Vector3d& up, bool fixed_height) {
   level_ = up.norm() > 0.0;
+  fixed_height_ = level_ && fixed_height;
   level_basis_.setIdentity();
   if (!level_) return;
   const Eigen::Vector3d z = up.normalized();
@@ -212,6 +218,9 @@ void PoseGraph::setLevelAxis(const Eigen::Vector3d& up) {
   Q.col(0) = x;
   Q.col(1) = z.cross(x);
   Q.col(2) = z;
+  // (the translation coordinates turn only when the height is held: LM's damping of the
+  // diagonal depends on the coordinates, and the 4-dof graph keeps the camera frame's)
+  if (fixed_height_) level_basis_.topLeftCorner<3, 3>() = Q;
   level_basis_.bottomRightCorner<3, 3>() = Q;
 }
 
@@ -262,7 +271,7 @@ double PoseGraph::optimize(int iterations) {
   std::vector<Eigen::Isometry3d> trial;
   const Mat66* basis = level_ ? &level_basis_ : nullptr;
   for (int it = 0; it < iterations; ++it) {
-    sys.linearize(nodes_, edges_, basis);
+    sys.linearize(nodes_, edges_, basis, fixed_height_);
     bool improved = false;
     for (int tries = 0; tries < 8 && !improved; ++tries) {
       sys.damped(lambda, &A);
@@ -302,7 +311,7 @@ double PoseGraph::optimize(int iterations) {
 Matrix6d PoseGraph::marginalCovariance(int i) const {
   if (i <= 0 || static_cast<std::size_t>(i) >= nodes_.size()) return Matrix6d::Zero();
   System sys(nodes_.size(), edges_);
-  sys.linearize(nodes_, edges_, level_ ? &level_basis_ : nullptr);
+  sys.linearize(nodes_, edges_, level_ ? &level_basis_ : nullptr, fixed_height_);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(sys.H());
   if (solver.info() != Eigen::Success) return Matrix6d::Constant(std::numeric_limits<double>::infinity());
   Matrix6d cov;
@@ -313,9 +322,14 @@ Matrix6d PoseGraph::marginalCovariance(int i) const {
     cov.col(k) = x.segment<6>(6 * (i - 1));
   }
   if (level_) {
-    // the tilt coordinates are fixed: no variance, and back to the [t, theta] coordinates
+    // the tilt (and with fixed_height the height) coordinates are fixed: no variance, and back
+    // to the [t, theta] coordinates
     cov.middleRows<2>(3).setZero();
     cov.middleCols<2>(3).setZero();
+    if (fixed_height_) {
+      cov.row(2).setZero();
+      cov.col(2).setZero();
+    }
     cov = level_basis_ * cov * level_basis_.transpose();
   }
   return cov;

@@ -14,7 +14,9 @@ double angleOf(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); 
 Tracker::Tracker(const PinholeCamera& camera, const TrackerParams& params) : camera_(camera), params_(params) {
   if (params_.level_motion) {
     world_T_camera_.linear() = params_.base_R_camera;
-    graph_.setLevelAxis(params_.base_R_camera.row(2).transpose());  // the world's z in the camera frame
+    if (params_.fixed_height) world_T_camera_.translation().z() = params_.camera_height;
+    // the world's z in the camera frame
+    graph_.setLevelAxis(params_.base_R_camera.row(2).transpose(), params_.fixed_height);
   }
 }
 
@@ -24,6 +26,7 @@ Eigen::Isometry3d Tracker::levelled(const Eigen::Isometry3d& T) const {
   out.linear() = Eigen::AngleAxisd(std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                  params_.base_R_camera;
   out.translation() = T.translation();
+  if (params_.fixed_height) out.translation().z() = params_.camera_height;
   return out;
 }
 
@@ -53,6 +56,7 @@ RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame
   rp.min_inliers = params_.min_inliers;
   rp.level = params_.level_motion;
   rp.level_R_src = params_.base_R_camera;
+  if (params_.level_motion && params_.fixed_height) rp.level_z = params_.camera_height;
   // depth-scaled thresholds (RansacParams::depth_noise > 0): one per pair, from both depths
   const bool scaled = rp.depth_noise > 0.0;
   auto s2 = [&](double z) { return std::pow(rp.depth_noise * z * z, 2) + 2.0 * std::pow(rp.pixel_sigma * z, 2); };

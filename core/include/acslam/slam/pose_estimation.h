@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -41,6 +42,9 @@ struct RansacParams {
   // a tilt couples to at depth z (z times the tilt).
   bool level = false;
   Eigen::Matrix3d level_R_src = Eigen::Matrix3d::Identity();
+  // With level: T's translation has this z (a ground robot's camera at its fixed height above
+  // the floor): 3 degrees of freedom (x, y, yaw); NaN: z is fitted too (a UAV's altitude).
+  double level_z = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RigidEstimate {
@@ -58,9 +62,11 @@ struct RigidEstimate {
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                                   const RansacParams& params = {});
 // T = [Rz(yaw) level_R_src, t] minimising sum |T * src_i - dst_i|^2 (the level fit of
-// RansacParams::level, closed form); false when the points' horizontal spread is degenerate.
+// RansacParams::level, closed form), with t.z = level_z unless that is NaN (the fit's yaw and
+// t.x, t.y do not depend on z); false when the points' horizontal spread is degenerate.
 bool kabschLevel(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
-                 const Eigen::Matrix3d& level_R_src, Eigen::Isometry3d* T);
+                 const Eigen::Matrix3d& level_R_src, Eigen::Isometry3d* T,
+                 double level_z = std::numeric_limits<double>::quiet_NaN());
 // The same with a squared threshold per correspondence (thr2[i] for pair i; params'
 // inlier_threshold is then unused).
 RigidEstimate estimateRigidRansac(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,

@@ -33,9 +33,10 @@ class PoseGraph {
   // turn only about `up`, the world's vertical axis in the node's own frame (the same for every
   // node: the camera's mounting on a level base). The optimisation then moves a node by a
   // translation and a turn about that axis (the tilt coordinates of its increment are held at
-  // zero), so level nodes stay level; their marginal covariance has no tilt. Call before
-  // optimising; a zero vector turns it off.
-  void setLevelAxis(const Eigen::Vector3d& up);
+  // zero), so level nodes stay level; their marginal covariance has no tilt. fixed_height: the
+  // translation along `up` is held too (a ground robot's camera at its height above the floor:
+  // x, y, yaw). Call before optimising; a zero vector turns it off.
+  void setLevelAxis(const Eigen::Vector3d& up, bool fixed_height = false);
 
   // Sum over edges of e^T Omega e.
   double chi2() const;
@@ -57,8 +58,10 @@ class PoseGraph {
   std::vector<Eigen::Isometry3d> nodes_;
   std::vector<Edge> edges_;
   // level: increment coordinates [dt; a, b, c] -> [dt; Q (a, b, c)], Q's third column the up
-  // axis; a and b (the tilt) are held at zero
+  // axis, a and b (the tilt) held at zero; with fixed_height [Q (u, v, w); ...] and w (the
+  // height) held too
   bool level_ = false;
+  bool fixed_height_ = false;
   Matrix6d level_basis_ = Matrix6d::Identity();
 };
 

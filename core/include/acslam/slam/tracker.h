@@ -86,8 +86,13 @@ struct TrackerParams {
   // (RansacParams::level), fused poses are levelled again (the fusion's step is 6-dof), and a
   // first frame without odometry starts the world level at the camera (identity otherwise).
   // base_R_camera: the camera's rotation on the base (AgentSlam sets it from its mounting).
+  // fixed_height (with level_motion): the camera also keeps its height, camera_height in the
+  // world (a ground robot's mounting height above the floor, as AgentSlam sets it): 3 degrees of
+  // freedom (x, y, yaw) in the fit, the fused pose and the pose graph.
   bool level_motion = false;
   Eigen::Matrix3d base_R_camera = Eigen::Matrix3d::Identity();
+  bool fixed_height = false;
+  double camera_height = 0.0;
 };
 
 struct Keyframe {

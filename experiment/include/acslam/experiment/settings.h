@@ -29,6 +29,12 @@ struct Settings {
   // the tracker estimates level poses, 4 degrees of freedom (TrackerParams::level_motion): the
   // ground robots drive on a flat floor, the UAV flies level
   bool level_motion = true;
+  // with level_motion, a ground robot's camera also keeps its height above the floor (3-dof:
+  // TrackerParams::fixed_height); a UAV's altitude is always estimated
+  bool ground_fixed_height = false;
+  // inliers below which a frame is LOST, and that a relocalization needs (TrackerParams::
+  // min_inliers, reloc_min_inliers)
+  int min_inliers = 20, reloc_min_inliers = 25;
   // RANSAC inlier threshold of the tracker (RansacParams::inlier_threshold, m) for the ground
   // robots and for the UAVs, whose points lie 2.5 - 5 m below the camera
   double inlier_threshold = 0.04, uav_inlier_threshold = 0.04;
