@@ -15,9 +15,7 @@ Eigen::Isometry3d baseIsometry(const Pose2D& p) {
   T.linear() = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return T;
 }
-}  // namespace
 
-namespace {
 // the tracker's parameters with the camera's mounting on the base (TrackerParams::level_motion,
 // fixed_height)
 TrackerParams withMounting(TrackerParams p, const Eigen::Isometry3d& base_T_camera) {
