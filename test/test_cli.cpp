@@ -142,7 +142,8 @@ TEST(SimCli, OracleJsonPictureAndBadInput) {
 }
 
 // bench-orb: one BENCH line whose counts are ordered (inliers <= correct <= matches) and fall
-// with the size of the motion; the blur raises the matches of a 10 deg turn; bad options exit 2.
+// with the size of the motion; the blur raises the matches of a 10 deg turn; the UAV's level fit
+// errs less than its 6-dof fit; bad options exit 2.
 TEST(SimCli, OrbRepeatabilityBenchmark) {
   const std::string sim = ACSLAM_SIM_CLI;
   const std::string house = sourceDir() + "/worlds/house.yaml";
@@ -164,7 +165,15 @@ TEST(SimCli, OrbRepeatabilityBenchmark) {
   EXPECT_GT(soft["motions"][2]["matches"].as<double>(), soft["motions"][3]["matches"].as<double>());
   EXPECT_GT(soft["motions"][3]["matches"].as<double>(), soft["motions"][6]["matches"].as<double>());
   EXPECT_GT(soft["motions"][3]["correct"].as<double>(), sharp["motions"][3]["correct"].as<double>());
-  for (const char* bad : {"--blur x", "--blur 7", "--features 3", "--nope 1"}) {
+  // the UAV's camera: the level fit's pose error below the 6-dof RANSAC's on the straight moves
+  // (forward 0.1 and 0.2 m), where the floor's depth noise tilts the 6-dof estimate
+  const auto u = runCommand(sim + " bench-orb --world " + house + " --agent uav --poses 8");
+  ASSERT_EQ(u.exit_code, 0) << u.out;
+  const YAML::Node uav = YAML::Load(u.out.substr(u.out.rfind("BENCH ") + 6));
+  EXPECT_EQ(uav["agent"].as<std::string>(), "uav");
+  for (int k = 0; k < 2; ++k)
+    EXPECT_LT(uav["motions"][k]["level_error_mm"].as<double>(), uav["motions"][k]["error_mm"].as<double>()) << k;
+  for (const char* bad : {"--blur x", "--blur 7", "--features 3", "--nope 1", "--agent boat", "--agent"}) {
     const auto r = runCommand(sim + " bench-orb --world " + house + " " + std::string(bad));
     EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.out;
     EXPECT_EQ(lines(r.out), 1u) << bad << "\n" << r.out;
@@ -223,7 +232,8 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   }
   for (const char* bad : {"--odom-fusion-gate x", "--odom-fusion-gate -1", "--odom-fusion-gate", "--uav-inlier-threshold 0",
                           "--uav-inlier-threshold 2", "--uav-inlier-threshold", "--uav-heading sideways", "--inlier-threshold -0.1",
-                          "--inlier-sigma-px 0"}) {
+                          "--inlier-sigma-px 0", "--min-inliers 2", "--min-inliers 12.5", "--min-inliers",
+                          "--reloc-min-inliers 1001"}) {
     const auto e = runCommand(sim + " bench-slam --world " + sourceDir() + "/worlds/house.yaml --duration 1 --out " + out +
                               " " + bad);
     EXPECT_EQ(e.exit_code, 2) << bad << "\n" << e.out;
