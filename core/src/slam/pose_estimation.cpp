@@ -113,6 +113,18 @@ bool levelOf(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::V
   return true;
 }
 
+// RANSAC's adaptive iteration count: enough for a minimal sample of `sample` inliers to have been
+// drawn with 99 % probability at the best inlier ratio so far, at most max_iterations; 0 when
+// every pair is an inlier (no further sample can do better).
+int iterationsNeeded(int inliers, int n, int sample, int max_iterations) {
+  const double w = static_cast<double>(inliers) / n;
+  double all = 1.0;  // w^sample as w * w (* w): the products the loops computed before
+  for (int k = 0; k < sample; ++k) all *= w;
+  const double miss = 1.0 - all;
+  if (miss <= 1e-9) return 0;
+  return std::min(max_iterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))) + 1);
+}
+
 // The refinement (re-fit on the inliers and re-select, a few times), the RMSE and the
 // information of a RANSAC's best hypothesis; refit(idx, n, &T) is the fit on n pairs by index.
 template <class Refit>
@@ -168,10 +180,8 @@ RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<
       if (countInliers(T, src, dst, thr2, per_pair) > static_cast<int>(best_in.size())) {
         best_in = inliersOf(T, src, dst, thr2, per_pair);
         best_T = T;
-        const double w = static_cast<double>(best_in.size()) / n;
-        const double miss = 1.0 - w * w;
-        if (miss <= 1e-9) break;
-        needed = std::min(p.iterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))) + 1);
+        needed = iterationsNeeded(static_cast<int>(best_in.size()), n, 2, p.iterations);
+        if (needed == 0) break;
       }
     }
     return finishRansac(src, dst, p, per_pair, std::move(best_in), best_T, [&](const int* idx, std::size_t m, Eigen::Isometry3d* T) {
@@ -220,13 +230,11 @@ RigidEstimate ransac(const std::vector<Eigen::Vector3d>& src, const std::vector<
       if (countInliers(T, src, dst, thr2, per_pair) > static_cast<int>(best_in.size())) {
         best_in = inliersOf(T, src, dst, thr2, per_pair);
         best_T = T;
-        const double w = static_cast<double>(best_in.size()) / n;
-        const double miss = 1.0 - w * w * w;
-        if (miss <= 1e-9) {
+        needed = iterationsNeeded(static_cast<int>(best_in.size()), n, 3, p.iterations);
+        if (needed == 0) {
           done = true;
           break;
         }
-        needed = std::min(p.iterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))) + 1);
       }
     }
   }
