@@ -680,17 +680,18 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   }
   RunOptions o = parseRun(rest, true);
   acslam::makeDirectories(o.out, "--out");  // before the run: an unwritable folder fails now
-  const int slam_every = 2;  // SLAM at 5 Hz on the 10 Hz camera
   auto world = acslam::sim::openWorld(o.world);
-  for (auto& r : world->spec.robots) {
-    r.camera.depth_noise = 0.0012;
-    r.camera.blur_sigma = 0.9;  // lens and pixel area (CameraSpec::blur_sigma)
-    if (r.type == AgentType::Uav) r.camera.max_range = 8.0;  // from 5 m the floor is beyond 5 m
-  }
-  acslam::sim::Simulator sim(*world, {0.01, o.seed});
-  ScriptedDriver driver(sim, o);
+  // the experiment's cameras: noise, blur, the UAV's range, and rendered at the SLAM's rate
+  // (5 Hz), so no frame is rendered that the SLAM does not use
+  const acslam::experiment::Settings camera_settings;
+  acslam::experiment::configureCameras(world->spec.robots, camera_settings);
   std::map<std::string, std::vector<acslam::Point2D>> route;
   if (!route_file.empty()) route = loadRoute(route_file);
+  // a robot on the route ignores the wanderer, the only reader of its laser: no scans for it
+  for (auto& r : world->spec.robots)
+    if (r.type == AgentType::Ground && route.count(r.name)) r.laser.enabled = false;
+  acslam::sim::Simulator sim(*world, {0.01, o.seed});
+  ScriptedDriver driver(sim, o);
   std::vector<std::size_t> route_next(sim.agents(), 0);
   struct Agent {
     std::unique_ptr<acslam::AgentSlam> lc, nolc;
@@ -722,7 +723,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   }
   sim.onCamera([&](std::size_t i, const acslam::sim::CameraFrame& f) {
     Agent& a = agents[i];
-    if (a.frames++ % slam_every != 0) return;
+    ++a.frames;
     const auto& r = sim.robot(i);
     acslam::Pose2D odom = sim.odometry(i);
     const acslam::Pose2D* prior = &odom;
@@ -811,7 +812,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     if (it != route.end())
       std::cout << "  " << sim.robot(i).name << " tour: " << route_next[i] << " of " << it->second.size() << " waypoints\n";
   }
-  std::cout << "world " << world->spec.name << ", " << o.duration << " s, SLAM at " << 10.0 / slam_every
+  std::cout << "world " << world->spec.name << ", " << o.duration << " s, SLAM at " << camera_settings.slam_rate
             << " Hz, 300 ORB features, depth noise 0.0012 z^2\n";
   std::string ate = "[", ate_no = "[", ate_kf = "[", ate_kf_no = "[", lcs = "[", lost = "[";
   // per frame: the estimate with and without loop closure, the truth and the odometry, all in
