@@ -66,6 +66,7 @@ add_library(acslam_core
   core/src/slam/orb_features.cpp
   core/src/slam/pose_estimation.cpp
   core/src/slam/pose_graph.cpp
+  core/src/slam/block_cholesky.cpp
   core/src/slam/rgbd_frame.cpp
   core/src/slam/tracker.cpp
   core/src/slam/uncertainty.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "acslam/slam/block_cholesky.h"
 #include "acslam/slam/pose_graph.h"
 #include "test_helpers.h"
 
@@ -371,4 +372,89 @@ TEST(PoseGraph, FixedHeightHoldsEveryNodesHeight) {
   const Matrix6d cov = fixed.marginalCovariance(n - 1);
   EXPECT_LT(std::fabs(up.dot(cov.topLeftCorner<3, 3>() * up)), 1e-12);
   EXPECT_GT((cov.topLeftCorner<3, 3>().trace()), 1e-8);
+}
+
+namespace {
+
+// A dense symmetric matrix of 6x6 blocks from a block pattern: random blocks, made diagonally
+// dominant (positive definite) unless `indefinite`.
+Eigen::MatrixXd blockMatrix(int n, const std::vector<std::pair<int, int>>& blocks, BlockCholesky::Blocks* values,
+                            std::mt19937* rng, bool indefinite = false) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  values->clear();
+  for (const auto& [r, c] : blocks) {
+    BlockCholesky::Block b;
+    for (int i = 0; i < 36; ++i) b(i) = u(*rng);
+    if (r == c) b = b * b.transpose() + (indefinite && r == n / 2 ? -80.0 : 40.0) * BlockCholesky::Block::Identity();
+    values->push_back(b);
+    A.block<6, 6>(6 * r, 6 * c) = b;
+    A.block<6, 6>(6 * c, 6 * r) = b.transpose();
+  }
+  return A;
+}
+
+}  // namespace
+
+// The block factorisation the optimiser solves with, against a dense solve of the same matrix:
+// a chain with long-range blocks (a pose graph's loop closures), damped and undamped.
+TEST(BlockCholesky, SolvesAChainWithLoopClosuresLikeADenseSolve) {
+  std::mt19937 rng(7);
+  const int n = 40;
+  std::vector<std::pair<int, int>> blocks;
+  for (int k = 0; k < n; ++k) blocks.emplace_back(k, k);
+  for (int k = 1; k < n; ++k) blocks.emplace_back(k, k - 1);
+  for (const auto& [a, b] : std::vector<std::pair<int, int>>{{25, 3}, {39, 0}, {30, 12}, {17, 6}})
+    blocks.emplace_back(a, b);
+  BlockCholesky::Blocks values;
+  const Eigen::MatrixXd A = blockMatrix(n, blocks, &values, &rng);
+  Eigen::VectorXd b(6 * n);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < b.size(); ++i) b(i) = u(rng);
+  BlockCholesky chol;
+  chol.analyze(n, blocks);
+  ASSERT_TRUE(chol.factorize(values));
+  const Eigen::VectorXd x = chol.solve(b), x_dense = A.llt().solve(b);
+  EXPECT_LT((x - x_dense).norm(), 1e-10 * x_dense.norm());
+  EXPECT_LT((A * x - b).norm(), 1e-10 * b.norm());
+  // LM damping: lambda (1 + A_ii) on every diagonal entry
+  const double lambda = 0.3;
+  Eigen::MatrixXd D = A;
+  for (int i = 0; i < D.rows(); ++i) D(i, i) += lambda * (1.0 + A(i, i));
+  ASSERT_TRUE(chol.factorize(values, lambda));
+  EXPECT_LT((chol.solve(b) - D.llt().solve(b)).norm(), 1e-10 * b.norm());
+}
+
+// The ordering keeps the factor sparse: a hub joined to every other node (node 0, as a pose
+// graph's first keyframe seen again and again) is eliminated last, leaving no fill; in the
+// natural order eliminating the hub first would fill the whole triangle.
+TEST(BlockCholesky, HubIsOrderedLastWithoutFill) {
+  std::mt19937 rng(3);
+  const int n = 30;
+  std::vector<std::pair<int, int>> blocks;
+  for (int k = 0; k < n; ++k) blocks.emplace_back(k, k);
+  for (int k = 1; k < n; ++k) blocks.emplace_back(k, 0);
+  BlockCholesky::Blocks values;
+  const Eigen::MatrixXd A = blockMatrix(n, blocks, &values, &rng);
+  BlockCholesky chol;
+  chol.analyze(n, blocks);
+  EXPECT_EQ(chol.factorBlocks(), static_cast<std::size_t>(n - 1));  // only A's own off-diagonal blocks
+  ASSERT_TRUE(chol.factorize(values));
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(6 * n, -1.0, 2.0);
+  EXPECT_LT((A * chol.solve(b) - b).norm(), 1e-10 * b.norm());
+}
+
+TEST(BlockCholesky, IndefiniteMatrixAndBadPatternAreReported) {
+  std::mt19937 rng(5);
+  const int n = 8;
+  std::vector<std::pair<int, int>> blocks;
+  for (int k = 0; k < n; ++k) blocks.emplace_back(k, k);
+  for (int k = 1; k < n; ++k) blocks.emplace_back(k, k - 1);
+  BlockCholesky::Blocks values;
+  blockMatrix(n, blocks, &values, &rng, true);
+  BlockCholesky chol;
+  chol.analyze(n, blocks);
+  EXPECT_FALSE(chol.factorize(values));
+  EXPECT_THROW(chol.analyze(n, {{0, 0}, {1, 3}}), std::invalid_argument);  // upper triangle
+  EXPECT_THROW(chol.analyze(n, {{0, 0}, {8, 0}}), std::invalid_argument);  // out of range
 }

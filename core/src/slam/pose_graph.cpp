@@ -6,8 +6,7 @@
 #include <limits>
 #include <utility>
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
+#include "acslam/slam/block_cholesky.h"
 
 namespace acslam {
 namespace {
@@ -56,14 +55,13 @@ Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w) {
   return Eigen::Matrix3d::Identity() + 0.5 * W + c * (W * W);
 }
 
-// The Gauss-Newton system over the free nodes (1..n-1), with its sparsity pattern built once
-// (it depends only on the edges): each linearisation writes the 6x6 blocks straight into the
-// matrix's values. Only the lower triangle is kept, as SimplicialLDLT<Lower> reads it.
+// The Gauss-Newton system over the free nodes (1..n-1) in 6x6 blocks, with its pattern (one
+// block per node and per connected pair, the lower triangle) built once per optimisation: it
+// depends only on the edges. Each linearisation adds the edges' blocks straight into it.
 class System {
  public:
   System(std::size_t node_count, const std::vector<PoseGraph::Edge>& edges) {
     n_ = static_cast<int>(node_count) - 1;
-    // the blocks (row block >= column block): every diagonal, and one per connected pair
     std::vector<std::pair<int, int>> blocks;
     blocks.reserve(static_cast<std::size_t>(n_) + edges.size());
     for (int k = 0; k < n_; ++k) blocks.emplace_back(k, k);
@@ -71,34 +69,30 @@ class System {
       const int a = e.from - 1, c = e.to - 1;
       if (a >= 0 && c >= 0 && a != c) blocks.emplace_back(std::max(a, c), std::min(a, c));
     }
-    std::sort(blocks.begin(), blocks.end(), [](const auto& x, const auto& y) {
-      return x.second != y.second ? x.second < y.second : x.first < y.first;  // column-major
-    });
-    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(blocks.size() * 36);
-    for (const auto& [r, c] : blocks)
-      for (int j = 0; j < 6; ++j)
-        for (int i = 0; i < 6; ++i) trip.emplace_back(6 * r + i, 6 * c + j, 0.0);
-    H_.resize(6 * n_, 6 * n_);
-    H_.setFromTriplets(trip.begin(), trip.end());
-    H_.makeCompressed();
-    // per edge, the value offsets of its blocks (ii, jj, and the off-diagonal one)
+    std::sort(blocks.begin() + n_, blocks.end());
+    blocks.erase(std::unique(blocks.begin() + n_, blocks.end()), blocks.end());
+    // per edge, its blocks: ii, jj, and the off-diagonal one
     edge_blocks_.reserve(edges.size());
     for (const auto& e : edges) {
       const int a = e.from - 1, c = e.to - 1;
       EdgeBlocks eb;
-      eb.ii = a >= 0 ? offsets(a, a) : -1;
-      eb.jj = c >= 0 ? offsets(c, c) : -1;
+      eb.ii = a;
+      eb.jj = c;
       // (an edge from a node to itself puts its cross terms on the node's own diagonal block)
-      eb.ij = a >= 0 && c >= 0 ? (a != c ? offsets(std::max(a, c), std::min(a, c)) : eb.ii) : -1;
+      if (a >= 0 && c >= 0) {
+        if (a == c) {
+          eb.ij = a;
+        } else {
+          const auto key = std::make_pair(std::max(a, c), std::min(a, c));
+          eb.ij = static_cast<int>(std::lower_bound(blocks.begin() + n_, blocks.end(), key) - blocks.begin());
+        }
+      }
       eb.from_is_row = a > c;
       eb.self = a == c;
       edge_blocks_.push_back(eb);
     }
-    diag_.resize(static_cast<std::size_t>(6 * n_));
-    for (int k = 0; k < n_; ++k)
-      for (int i = 0; i < 6; ++i) diag_[static_cast<std::size_t>(6 * k + i)] = columnStart(6 * k + i, 6 * k) + i;
+    values_.assign(blocks.size(), Mat66::Zero());
+    blocks_ = std::move(blocks);
   }
 
   // H and b at the current estimate; basis (level graphs): the increment coordinates are
@@ -106,8 +100,7 @@ class System {
   // columns of H are the identity's, their entries of b zero)
   void linearize(const std::vector<Eigen::Isometry3d>& nodes, const std::vector<PoseGraph::Edge>& edges,
                  const Mat66* basis = nullptr, bool hold_height = false) {
-    double* val = H_.valuePtr();
-    std::fill(val, val + H_.nonZeros(), 0.0);
+    for (Mat66& v : values_) v.setZero();
     b_ = Eigen::VectorXd::Zero(6 * n_);
     for (std::size_t k = 0; k < edges.size(); ++k) {
       const PoseGraph::Edge& e = edges[k];
@@ -131,69 +124,42 @@ class System {
       const EdgeBlocks& eb = edge_blocks_[k];
       if (eb.ii >= 0) {
         b_.segment<6>(6 * (e.from - 1)) += Ji.transpose() * Or;
-        add(eb.ii, Ji.transpose() * OJi);
+        values_[static_cast<std::size_t>(eb.ii)].noalias() += Ji.transpose() * OJi;
       }
       if (eb.jj >= 0) {
         b_.segment<6>(6 * (e.to - 1)) += Jj.transpose() * Or;
-        add(eb.jj, Jj.transpose() * OJj);
+        values_[static_cast<std::size_t>(eb.jj)].noalias() += Jj.transpose() * OJj;
       }
-      if (eb.ij >= 0 && eb.self) add(eb.ij, Ji.transpose() * OJj + Jj.transpose() * OJi);
-      else if (eb.ij >= 0) add(eb.ij, eb.from_is_row ? Mat66(Ji.transpose() * OJj) : Mat66(Jj.transpose() * OJi));
+      if (eb.ij >= 0 && eb.self) values_[static_cast<std::size_t>(eb.ij)] += Ji.transpose() * OJj + Jj.transpose() * OJi;
+      else if (eb.ij >= 0)
+        values_[static_cast<std::size_t>(eb.ij)].noalias() += eb.from_is_row ? Mat66(Ji.transpose() * OJj) : Mat66(Jj.transpose() * OJi);
     }
     if (basis)
       for (int k = 0; k < n_; ++k) {
-        val[diag_[static_cast<std::size_t>(6 * k + 3)]] = 1.0;
-        val[diag_[static_cast<std::size_t>(6 * k + 4)]] = 1.0;
-        if (hold_height) val[diag_[static_cast<std::size_t>(6 * k + 2)]] = 1.0;
+        Mat66& d = values_[static_cast<std::size_t>(k)];
+        d(3, 3) = 1.0;
+        d(4, 4) = 1.0;
+        if (hold_height) d(2, 2) = 1.0;
       }
   }
 
-  const Eigen::SparseMatrix<double>& H() const { return H_; }
+  int size() const { return n_; }
+  const std::vector<std::pair<int, int>>& blocks() const { return blocks_; }
+  const BlockCholesky::Blocks& values() const { return values_; }
   const Eigen::VectorXd& b() const { return b_; }
-  // H with lambda * (1 + H_kk) added to each diagonal entry (Levenberg-Marquardt)
-  void damped(double lambda, Eigen::SparseMatrix<double>* A) const {
-    *A = H_;
-    double* a = A->valuePtr();
-    const double* h = H_.valuePtr();
-    for (const int d : diag_) a[d] += lambda * (1.0 + h[d]);
-  }
 
  private:
-  struct Offsets {
-    std::array<int, 6> col;  // value index of the block's first row in each of its columns
-  };
   struct EdgeBlocks {
-    int ii = -1, jj = -1, ij = -1;  // into offsets_
+    int ii = -1, jj = -1, ij = -1;  // into blocks_ (a node's diagonal block is its index)
     bool from_is_row = false;       // the off-diagonal block is (from, to), else (to, from)
     bool self = false;              // from == to: ij is the diagonal block, with both cross terms
   };
 
-  int columnStart(int col, int row) const {
-    const int* inner = H_.innerIndexPtr();
-    const int* p = std::lower_bound(inner + H_.outerIndexPtr()[col], inner + H_.outerIndexPtr()[col + 1], row);
-    return static_cast<int>(p - inner);
-  }
-  int offsets(int r, int c) {
-    Offsets o;
-    for (int j = 0; j < 6; ++j) o.col[static_cast<std::size_t>(j)] = columnStart(6 * c + j, 6 * r);
-    offsets_.push_back(o);
-    return static_cast<int>(offsets_.size()) - 1;
-  }
-  void add(int block, const Mat66& m) {
-    const Offsets& o = offsets_[static_cast<std::size_t>(block)];
-    double* val = H_.valuePtr();
-    for (int j = 0; j < 6; ++j) {
-      double* col = val + o.col[static_cast<std::size_t>(j)];
-      for (int i = 0; i < 6; ++i) col[i] += m(i, j);
-    }
-  }
-
   int n_ = 0;
-  Eigen::SparseMatrix<double> H_;
+  std::vector<std::pair<int, int>> blocks_;  // (row, column), row >= column; the diagonals first
+  BlockCholesky::Blocks values_;
   Eigen::VectorXd b_;
-  std::vector<Offsets> offsets_;
   std::vector<EdgeBlocks> edge_blocks_;
-  std::vector<int> diag_;
 };
 
 }  // namespace
@@ -262,25 +228,18 @@ double PoseGraph::optimize(int iterations) {
   if (nodes_.size() < 2 || edges_.empty()) return chi2();
   double lambda = 1e-4;
   double current = chi2();
-  // The sparsity pattern depends only on the edges, so the system's layout, the fill-reducing
-  // ordering and the symbolic factorisation are computed once per call, not once per LM step.
+  // The pattern depends only on the edges, so the system's layout, the fill-reducing ordering
+  // and the factor's pattern are computed once per call, not once per LM step.
   System sys(nodes_.size(), edges_);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-  bool analyzed = false;
-  Eigen::SparseMatrix<double> A;
+  BlockCholesky solver;
+  solver.analyze(sys.size(), sys.blocks());
   std::vector<Eigen::Isometry3d> trial;
   const Mat66* basis = level_ ? &level_basis_ : nullptr;
   for (int it = 0; it < iterations; ++it) {
     sys.linearize(nodes_, edges_, basis, fixed_height_);
     bool improved = false;
     for (int tries = 0; tries < 8 && !improved; ++tries) {
-      sys.damped(lambda, &A);
-      if (!analyzed) {
-        solver.analyzePattern(A);
-        analyzed = true;
-      }
-      solver.factorize(A);
-      if (solver.info() != Eigen::Success) {
+      if (!solver.factorize(sys.values(), lambda)) {
         lambda *= 10;
         continue;
       }
@@ -294,7 +253,10 @@ double PoseGraph::optimize(int iterations) {
       const double c = chi2();
       if (c < current) {
         improved = true;
-        const bool converged = current - c < 1e-9 * std::max(1.0, current);
+        // converged when an iteration lowers chi2 by less than 1e-6 of it (the function
+        // tolerance of Ceres's default options): further steps move keyframes by fractions of
+        // a millimetre
+        const bool converged = current - c < 1e-6 * std::max(1.0, current);
         current = c;
         lambda = std::max(lambda / 10, 1e-9);
         if (converged) return current;
@@ -312,11 +274,12 @@ Matrix6d PoseGraph::marginalCovariance(int i) const {
   if (i <= 0 || static_cast<std::size_t>(i) >= nodes_.size()) return Matrix6d::Zero();
   System sys(nodes_.size(), edges_);
   sys.linearize(nodes_, edges_, level_ ? &level_basis_ : nullptr, fixed_height_);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(sys.H());
-  if (solver.info() != Eigen::Success) return Matrix6d::Constant(std::numeric_limits<double>::infinity());
+  BlockCholesky solver;
+  solver.analyze(sys.size(), sys.blocks());
+  if (!solver.factorize(sys.values())) return Matrix6d::Constant(std::numeric_limits<double>::infinity());
   Matrix6d cov;
   for (int k = 0; k < 6; ++k) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(sys.H().rows());
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(6 * sys.size());
     e(6 * (i - 1) + k) = 1.0;
     const Eigen::VectorXd x = solver.solve(e);
     cov.col(k) = x.segment<6>(6 * (i - 1));

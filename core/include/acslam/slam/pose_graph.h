@@ -1,5 +1,5 @@
-// Pose graph over keyframes in SE(3), optimised with Levenberg-Marquardt on a sparse system
-// (Eigen). The error of an edge (i -> j, measurement Z, information Omega) is
+// Pose graph over keyframes in SE(3), optimised with Levenberg-Marquardt on a sparse system of
+// 6x6 blocks (BlockCholesky). The error of an edge (i -> j, measurement Z, information Omega) is
 //   e = [t(E); log(R(E))],  E = Z^-1 * T_i^-1 * T_j,
 // the increment of a node is a right perturbation T <- T * Exp([dt; dtheta]), and the
 // Jacobians are analytic (edgeJacobians; they were central differences before, 24 evaluations
@@ -40,7 +40,8 @@ class PoseGraph {
 
   // Sum over edges of e^T Omega e.
   double chi2() const;
-  // Runs up to `iterations` LM steps; returns the final chi2.
+  // Runs up to `iterations` LM steps, stopping when a step lowers chi2 by less than 1e-6 of
+  // it (Ceres's default function tolerance); returns the final chi2.
   double optimize(int iterations = 20);
   // Marginal covariance of node i (6x6, [t, theta]) from the last linearisation around the
   // current estimate (the inverse of the Hessian restricted to node i). Node 0 has zero.
