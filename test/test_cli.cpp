@@ -233,7 +233,8 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   for (const char* bad : {"--odom-fusion-gate x", "--odom-fusion-gate -1", "--odom-fusion-gate", "--uav-inlier-threshold 0",
                           "--uav-inlier-threshold 2", "--uav-inlier-threshold", "--uav-heading sideways", "--inlier-threshold -0.1",
                           "--inlier-sigma-px 0", "--min-inliers 2", "--min-inliers 12.5", "--min-inliers",
-                          "--reloc-min-inliers 1001"}) {
+                          "--reloc-min-inliers 1001", "--guided-radius 0.5", "--guided-ratio 1.5",
+                          "--guided-max-distance 300", "--guided-max-distance 50.5"}) {
     const auto e = runCommand(sim + " bench-slam --world " + sourceDir() + "/worlds/house.yaml --duration 1 --out " + out +
                               " " + bad);
     EXPECT_EQ(e.exit_code, 2) << bad << "\n" << e.out;

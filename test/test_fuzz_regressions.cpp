@@ -261,6 +261,19 @@ TEST(ExperimentSettings, InlierThresholdsReachTheirAgentsAndTheUavHeadingParses)
   EXPECT_FALSE(acslam::experiment::slamParams(g, d, {}).tracker.fixed_height);
   EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.min_inliers, acslam::TrackerParams().min_inliers);
   EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.reloc_min_inliers, acslam::TrackerParams().reloc_min_inliers);
+  // guided matching: the defaults are the tracker's, and each key reaches both agent types
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.guided_radius, acslam::TrackerParams().guided_radius);
+  EXPECT_EQ(acslam::experiment::slamParams(u, d, {}).tracker.guided_ratio, acslam::TrackerParams().guided_ratio);
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.guided_max_distance, acslam::TrackerParams().guided_max_distance);
+  const acslam::experiment::Settings gm = acslam::experiment::parseSettings(
+      YAML::Load("experiment:\n  guided_radius: 12\n  guided_ratio: 0.8\n  guided_max_distance: 64\n"), "m.yaml");
+  for (const auto* r : {&g, &u}) {
+    EXPECT_EQ(acslam::experiment::slamParams(*r, gm, {}).tracker.guided_radius, 12.0);
+    EXPECT_EQ(acslam::experiment::slamParams(*r, gm, {}).tracker.guided_ratio, 0.8);
+    EXPECT_EQ(acslam::experiment::slamParams(*r, gm, {}).tracker.guided_max_distance, 64);
+  }
+  EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  guided_max_distance: 64.5\n"), "m.yaml"); }),
+            "m.yaml: line 2: experiment.guided_max_distance = '64.5': out of range [1, 256] (an integer)");
   EXPECT_NE(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  min_inliers: 2\n"), "m.yaml"); })
                 .find("experiment.min_inliers = '2'"),
             std::string::npos);

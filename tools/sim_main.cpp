@@ -647,6 +647,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   double gate = std::numeric_limits<double>::infinity();
   double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
   double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
+  // < 0: the tracker's defaults (TrackerParams::guided_radius, guided_ratio, guided_max_distance)
+  double guided_radius = -1, guided_ratio = -1, guided_max_distance = -1;
   std::vector<std::string> rest;
   // the value after option args[i] as a number that passes ok(), or a usage error naming both
   auto number = [&](std::size_t& i, const char* unit, const char* must, auto ok) {
@@ -676,6 +678,13 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       inlier_threshold = number(i, "m", "a distance in (0, 1] m (the tracker's default is 0.04)", [](double x) { return x > 0 && x <= 1; });
     else if (args[i] == "--uav-inlier-threshold")
       uav_inlier_threshold = number(i, "m", "a distance in (0, 1] m (the tracker's default is 0.04)", [](double x) { return x > 0 && x <= 1; });
+    else if (args[i] == "--guided-radius")
+      guided_radius = number(i, "px", "a radius in [1, 100] px (the tracker's default is 6)", [](double x) { return x >= 1 && x <= 100; });
+    else if (args[i] == "--guided-ratio")
+      guided_ratio = number(i, "ratio", "a ratio in (0, 1] (1: no ratio test; the tracker's default is 0.9)", [](double x) { return x > 0 && x <= 1; });
+    else if (args[i] == "--guided-max-distance")
+      guided_max_distance = number(i, "bits", "a whole number of bits in [1, 256] (the tracker's default is 100)",
+                                   [](double x) { return x >= 1 && x <= 256 && x == std::floor(x); });
     else rest.push_back(args[i]);
   }
   RunOptions o = parseRun(rest, true);
@@ -716,6 +725,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     settings.inlier_sigma_px = inlier_sigma_px;
     acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
     p.tracker.odom_fusion_gate = gate;
+    if (guided_radius > 0) p.tracker.guided_radius = guided_radius;
+    if (guided_ratio > 0) p.tracker.guided_ratio = guided_ratio;
+    if (guided_max_distance > 0) p.tracker.guided_max_distance = static_cast<int>(guided_max_distance);
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;

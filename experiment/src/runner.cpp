@@ -213,6 +213,9 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const si
   p.tracker.fixed_height = st.ground_fixed_height && r.type == AgentType::Ground;  // a UAV's altitude is estimated
   p.tracker.min_inliers = st.min_inliers;
   p.tracker.reloc_min_inliers = st.reloc_min_inliers;
+  p.tracker.guided_radius = st.guided_radius;
+  p.tracker.guided_ratio = st.guided_ratio;
+  p.tracker.guided_max_distance = st.guided_max_distance;
   p.tracker.ransac.inlier_threshold = r.type == AgentType::Uav ? st.uav_inlier_threshold : st.inlier_threshold;
   if (st.inlier_sigma_px > 0) {
     p.tracker.ransac.depth_noise = r.camera.depth_noise;

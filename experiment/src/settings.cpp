@@ -108,7 +108,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"stop_distance", {&f.stop_distance, 0, 5, false}},
                {"slow_distance", {&f.slow_distance, 0, 10, false}}});
   double features = s.orb_features, levels = s.orb_levels, fast = s.orb_fast_threshold;
-  double min_inliers = s.min_inliers, reloc_min_inliers = s.reloc_min_inliers;
+  double min_inliers = s.min_inliers, reloc_min_inliers = s.reloc_min_inliers, guided_max = s.guided_max_distance;
   readSection(root, file, "experiment",
               {{"control_rate", {&s.control_rate, 1, 100, false}},
                {"slam_rate", {&s.slam_rate, 0.5, 10, false}},
@@ -123,6 +123,9 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"ground_fixed_height", {nullptr, 0, 0, false, &s.ground_fixed_height}},
                {"min_inliers", {&min_inliers, 3, 1000, true}},
                {"reloc_min_inliers", {&reloc_min_inliers, 3, 1000, true}},
+               {"guided_radius", {&s.guided_radius, 1, 100, false}},
+               {"guided_ratio", {&s.guided_ratio, 0.05, 1, false}},
+               {"guided_max_distance", {&guided_max, 1, 256, true}},
                {"inlier_threshold", {&s.inlier_threshold, 0.005, 1, false}},
                {"uav_inlier_threshold", {&s.uav_inlier_threshold, 0.005, 1, false}},
                {"inlier_sigma_px", {&s.inlier_sigma_px, 0, 20, false}},
@@ -136,6 +139,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
   s.orb_fast_threshold = static_cast<int>(fast);
   s.min_inliers = static_cast<int>(min_inliers);
   s.reloc_min_inliers = static_cast<int>(reloc_min_inliers);
+  s.guided_max_distance = static_cast<int>(guided_max);
   if (f.slow_distance < f.stop_distance)
     throw ConfigError(file, "executor.slow_distance must be >= executor.stop_distance");
   return s;

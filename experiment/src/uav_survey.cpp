@@ -121,7 +121,8 @@ std::string surveySettingsKey(const Settings& s) {
     << "\norb_fast_threshold " << s.orb_fast_threshold << "\nkeyframe_rotation_deg " << exact(s.keyframe_rotation_deg)
     << "\nkeyframe_translation " << exact(s.keyframe_translation) << "\nmap_rebuild_interval "
     << exact(s.map_rebuild_interval) << "\nodom_fusion " << s.odom_fusion << "\nlevel_motion " << s.level_motion << "\nmin_inliers " << s.min_inliers
-    << "\nreloc_min_inliers " << s.reloc_min_inliers << "\ninlier_threshold "
+    << "\nreloc_min_inliers " << s.reloc_min_inliers << "\nguided_radius " << exact(s.guided_radius) << "\nguided_ratio "
+    << exact(s.guided_ratio) << "\nguided_max_distance " << s.guided_max_distance << "\ninlier_threshold "
     << exact(s.inlier_threshold) << "\nuav_inlier_threshold " << exact(s.uav_inlier_threshold) << "\ninlier_sigma_px "
     << exact(s.inlier_sigma_px) << "\nlawnmower_spacing " << exact(s.lawnmower_spacing) << "\nuav_speed "
     << exact(s.uav_speed) << "\nuav_hold_heading " << s.uav_hold_heading << "\nuav_offline " << s.uav_offline << "\n";

@@ -48,7 +48,7 @@ RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame
       proj[i] = cv::Point2f(static_cast<float>(std::max(0.0, u)), static_cast<float>(std::max(0.0, v)));
     }
     pairs = matchOrbGuided(k.frame.descriptors, proj, frame.descriptors, frame.keypoints, params_.guided_radius,
-                           params_.match_ratio, params_.match_max_distance);
+                           params_.guided_ratio, params_.guided_max_distance);
     if (static_cast<int>(pairs.size()) < 2 * params_.min_inliers) pairs.clear();
   }
   if (pairs.empty()) pairs = matchOrb(k.frame.descriptors, frame.descriptors, params_.match_ratio, params_.match_max_distance);

@@ -38,8 +38,16 @@ struct TrackerParams {
   double max_jump_deg = 30.0;
   // Tracking matches guided by the predicted pose (search radius in pixels); brute force is
   // used when that finds too few matches, and always for relocalization and loop closure.
+  // As ORB-SLAM2's search by projection (TrackWithMotionModel: its matcher's ratio 0.9, Hamming
+  // distance up to TH_HIGH = 100, a window of 15 px at 640 x 480): the prediction, more than the
+  // descriptor's uniqueness, disambiguates. On the house's weakly textured floor and repeated
+  // squares the brute-force matching's ratio (0.8) and cap (64) in a 12 px window had kept 17 - 45
+  // of some 136 repeatable keypoints between consecutive frames; 6 px, 0.9 and 100 cut bench
+  // slam's LOST events by 40 % over 18 seeds (README, "Guided matching, measured").
   bool guided_matching = true;
-  double guided_radius = 12.0;
+  double guided_radius = 6.0;
+  double guided_ratio = 0.9;     // Lowe's ratio for guided matches (1 = none)
+  int guided_max_distance = 100;
   // Lost frames with enough features after which tracking re-anchors on the odometry pose with
   // a new keyframe and an odometry edge (ORB-SLAM2 would stay lost); 0 = never.
   int reanchor_after_frames = 50;

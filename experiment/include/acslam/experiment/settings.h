@@ -35,6 +35,10 @@ struct Settings {
   // inliers below which a frame is LOST, and that a relocalization needs (TrackerParams::
   // min_inliers, reloc_min_inliers)
   int min_inliers = 20, reloc_min_inliers = 25;
+  // tracking's matches guided by the predicted pose: window (px), Lowe's ratio (1 = none) and
+  // Hamming distance cap (TrackerParams::guided_radius, guided_ratio, guided_max_distance)
+  double guided_radius = 6.0, guided_ratio = 0.9;
+  int guided_max_distance = 100;
   // RANSAC inlier threshold of the tracker (RansacParams::inlier_threshold, m) for the ground
   // robots and for the UAVs, whose points lie 2.5 - 5 m below the camera
   double inlier_threshold = 0.04, uav_inlier_threshold = 0.04;
