@@ -165,6 +165,12 @@ TEST(SimCli, OrbRepeatabilityBenchmark) {
   EXPECT_GT(soft["motions"][2]["matches"].as<double>(), soft["motions"][3]["matches"].as<double>());
   EXPECT_GT(soft["motions"][3]["matches"].as<double>(), soft["motions"][6]["matches"].as<double>());
   EXPECT_GT(soft["motions"][3]["correct"].as<double>(), sharp["motions"][3]["correct"].as<double>());
+  // guided by the true motion, the tracker's window, ratio and cap keep more correct matches
+  // than the stricter ones before d138ccc, on every motion
+  for (const auto& m : soft["motions"]) {
+    EXPECT_LE(m["guided_correct"].as<double>(), m["guided_matches"].as<double>() + 1e-9);
+    EXPECT_GT(m["guided_correct"].as<double>(), m["guided_before_correct"].as<double>());
+  }
   // the UAV's camera: the level fit's pose error below the 6-dof RANSAC's on the straight moves
   // (forward 0.1 and 0.2 m), where the floor's depth noise tilts the 6-dof estimate
   const auto u = runCommand(sim + " bench-orb --world " + house + " --agent uav --poses 8");

@@ -579,6 +579,13 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
   bool first = true;
   for (const Motion& m : motions) {
     double valid = 0, matches = 0, correct = 0, inliers = 0;
+    // matches guided by the true motion (as the tracker's guided matching with a perfect
+    // prediction): the tracker's parameters (TrackerParams: window, ratio, distance cap) and the
+    // ones before d138ccc (12 px, 0.8, 64); matches with depth, and the correct ones (15 cm)
+    const acslam::TrackerParams tracker_defaults;
+    struct Guided { double radius, ratio; int max_distance; double matches = 0, correct = 0; };
+    Guided guided[2] = {{tracker_defaults.guided_radius, tracker_defaults.guided_ratio, tracker_defaults.guided_max_distance},
+                        {12.0, 0.8, 64}};
     // the estimates' errors against the truth: the 6-dof RANSAC and the level one (RansacParams::
     // level, the tracker's level_motion), over the poses where each succeeded
     double err_t[2] = {0, 0}, err_r[2] = {0, 0};
@@ -595,6 +602,24 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
         src.push_back(b.points[static_cast<std::size_t>(ib)]);
         dst.push_back(a.points[static_cast<std::size_t>(ia)]);
         correct += (truth * src.back() - dst.back()).norm() < 0.15;
+      }
+      {
+        std::vector<cv::Point2f> proj(a.points.size(), cv::Point2f(-1, -1));
+        for (std::size_t k = 0; k < a.points.size(); ++k) {
+          if (!a.hasDepth(k)) continue;
+          const Eigen::Vector3d q = truth.inverse() * a.points[k];  // a's point in camera 2
+          if (q.z() < 0.05) continue;
+          const double u = cam.fx * q.x() / q.z() + cam.cx, v = cam.fy * q.y() / q.z() + cam.cy;
+          if (u < 0 || v < 0 || u > cam.width || v > cam.height) continue;
+          proj[k] = cv::Point2f(static_cast<float>(u), static_cast<float>(v));
+        }
+        for (Guided& g : guided)
+          for (const auto& [ia, ib] : acslam::matchOrbGuided(a.descriptors, proj, b.descriptors, b.keypoints, g.radius,
+                                                             g.ratio, g.max_distance)) {
+            if (!a.hasDepth(static_cast<std::size_t>(ia)) || !b.hasDepth(static_cast<std::size_t>(ib))) continue;
+            ++g.matches;
+            g.correct += (truth * b.points[static_cast<std::size_t>(ib)] - a.points[static_cast<std::size_t>(ia)]).norm() < 0.15;
+          }
       }
       acslam::RansacParams rp;
       rp.min_inliers = 20;
@@ -625,12 +650,18 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
               << " matches, " << correct / n << " correct (15 cm), " << inliers / n << " RANSAC inliers; pose error 6-dof "
               << 1000 * err_t[0] / std::max(1, solved[0]) << " mm " << 1000 * err_r[0] / std::max(1, solved[0])
               << " mrad (" << solved[0] << " solved), level " << 1000 * err_t[1] / std::max(1, solved[1]) << " mm "
-              << 1000 * err_r[1] / std::max(1, solved[1]) << " mrad (" << solved[1] << ")\n";
+              << 1000 * err_r[1] / std::max(1, solved[1]) << " mrad (" << solved[1] << ")\n"
+              << "    guided by the true motion: " << std::setprecision(0) << guided[0].radius << " px, ratio "
+              << std::setprecision(1) << guided[0].ratio << ", <= " << guided[0].max_distance << ": " << guided[0].matches / n
+              << " matches, " << guided[0].correct / n << " correct; before d138ccc (12 px, 0.8, <= 64): "
+              << guided[1].matches / n << ", " << guided[1].correct / n << "\n";
     js << (first ? "" : ", ") << "{\"forward_m\": " << m.forward << ", \"turn_deg\": " << m.yaw_deg
        << ", \"matches\": " << matches / n << ", \"correct\": " << correct / n << ", \"inliers\": " << inliers / n
        << ", \"error_mm\": " << 1000 * err_t[0] / std::max(1, solved[0]) << ", \"error_mrad\": "
        << 1000 * err_r[0] / std::max(1, solved[0]) << ", \"level_error_mm\": " << 1000 * err_t[1] / std::max(1, solved[1])
-       << ", \"level_error_mrad\": " << 1000 * err_r[1] / std::max(1, solved[1]) << "}";
+       << ", \"level_error_mrad\": " << 1000 * err_r[1] / std::max(1, solved[1]) << ", \"guided_matches\": "
+       << guided[0].matches / n << ", \"guided_correct\": " << guided[0].correct / n << ", \"guided_before_matches\": "
+       << guided[1].matches / n << ", \"guided_before_correct\": " << guided[1].correct / n << "}";
     first = false;
   }
   js << "]}";

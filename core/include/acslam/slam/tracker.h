@@ -41,9 +41,10 @@ struct TrackerParams {
   // As ORB-SLAM2's search by projection (TrackWithMotionModel: its matcher's ratio 0.9, Hamming
   // distance up to TH_HIGH = 100, a window of 15 px at 640 x 480): the prediction, more than the
   // descriptor's uniqueness, disambiguates. On the house's weakly textured floor and repeated
-  // squares the brute-force matching's ratio (0.8) and cap (64) in a 12 px window had kept 17 - 45
-  // of some 136 repeatable keypoints between consecutive frames; 6 px, 0.9 and 100 cut bench
-  // slam's LOST events by 40 % over 18 seeds (README, "Guided matching, measured").
+  // squares the brute-force matching's ratio (0.8) and cap (64), in a 12 px window, lost many
+  // correct matches: guided by the true motion, `bench orb` finds 117 correct ones on a 10 deg
+  // turn with these values, 91 with those; bench slam's LOST events fell by 40 % over 18 seeds
+  // (README, "Guided matching, measured").
   bool guided_matching = true;
   double guided_radius = 6.0;
   double guided_ratio = 0.9;     // Lowe's ratio for guided matches (1 = none)
