@@ -603,23 +603,15 @@ int cmdBenchOrb(const std::vector<std::string>& args) {
         dst.push_back(a.points[static_cast<std::size_t>(ia)]);
         correct += (truth * src.back() - dst.back()).norm() < 0.15;
       }
-      {
-        std::vector<cv::Point2f> proj(a.points.size(), cv::Point2f(-1, -1));
-        for (std::size_t k = 0; k < a.points.size(); ++k) {
-          if (!a.hasDepth(k)) continue;
-          const Eigen::Vector3d q = truth.inverse() * a.points[k];  // a's point in camera 2
-          if (q.z() < 0.05) continue;
-          const double u = cam.fx * q.x() / q.z() + cam.cx, v = cam.fy * q.y() / q.z() + cam.cy;
-          if (u < 0 || v < 0 || u > cam.width || v > cam.height) continue;
-          proj[k] = cv::Point2f(static_cast<float>(u), static_cast<float>(v));
+      for (Guided& g : guided) {
+        // as the tracker predicts them (its margin is its window), from the true motion
+        const std::vector<cv::Point2f> proj = acslam::predictPixels(a, truth.inverse(), cam, g.radius);
+        for (const auto& [ia, ib] : acslam::matchOrbGuided(a.descriptors, proj, b.descriptors, b.keypoints, g.radius,
+                                                           g.ratio, g.max_distance)) {
+          if (!a.hasDepth(static_cast<std::size_t>(ia)) || !b.hasDepth(static_cast<std::size_t>(ib))) continue;
+          ++g.matches;
+          g.correct += (truth * b.points[static_cast<std::size_t>(ib)] - a.points[static_cast<std::size_t>(ia)]).norm() < 0.15;
         }
-        for (Guided& g : guided)
-          for (const auto& [ia, ib] : acslam::matchOrbGuided(a.descriptors, proj, b.descriptors, b.keypoints, g.radius,
-                                                             g.ratio, g.max_distance)) {
-            if (!a.hasDepth(static_cast<std::size_t>(ia)) || !b.hasDepth(static_cast<std::size_t>(ib))) continue;
-            ++g.matches;
-            g.correct += (truth * b.points[static_cast<std::size_t>(ib)] - a.points[static_cast<std::size_t>(ia)]).norm() < 0.15;
-          }
       }
       acslam::RansacParams rp;
       rp.min_inliers = 20;
@@ -678,7 +670,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   double gate = std::numeric_limits<double>::infinity();
   double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
   double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
-  // < 0: the tracker's defaults (TrackerParams::guided_radius, guided_ratio, guided_max_distance)
+  // < 0: the experiment's defaults (Settings::guided_radius, guided_ratio, guided_max_distance)
   double guided_radius = -1, guided_ratio = -1, guided_max_distance = -1;
   std::vector<std::string> rest;
   // the value after option args[i] as a number that passes ok(), or a usage error naming both
@@ -710,11 +702,11 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     else if (args[i] == "--uav-inlier-threshold")
       uav_inlier_threshold = number(i, "m", "a distance in (0, 1] m (the tracker's default is 0.04)", [](double x) { return x > 0 && x <= 1; });
     else if (args[i] == "--guided-radius")
-      guided_radius = number(i, "px", "a radius in [1, 100] px (the tracker's default is 6)", [](double x) { return x >= 1 && x <= 100; });
+      guided_radius = number(i, "px", "a radius in [1, 100] px (the default is 6)", [](double x) { return x >= 1 && x <= 100; });
     else if (args[i] == "--guided-ratio")
-      guided_ratio = number(i, "ratio", "a ratio in (0, 1] (1: no ratio test; the tracker's default is 0.9)", [](double x) { return x > 0 && x <= 1; });
+      guided_ratio = number(i, "ratio", "a ratio in [0.05, 1] (1: no ratio test; the default is 0.9)", [](double x) { return x >= 0.05 && x <= 1; });
     else if (args[i] == "--guided-max-distance")
-      guided_max_distance = number(i, "bits", "a whole number of bits in [1, 256] (the tracker's default is 100)",
+      guided_max_distance = number(i, "bits", "a whole number of bits in [1, 256] (the default is 100)",
                                    [](double x) { return x >= 1 && x <= 256 && x == std::floor(x); });
     else rest.push_back(args[i]);
   }
@@ -738,7 +730,6 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     std::vector<double> err_lc, err_nolc;
     std::map<double, std::pair<double, double>> truth_at;  // frame stamp -> true (x, y) in the start frame
     std::vector<std::string> rows;                          // trajectories.csv
-    long frames = 0;
     double nolc_s = 0;
   };
   std::vector<Agent> agents(sim.agents());
@@ -751,14 +742,14 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     settings.ground_fixed_height = fixed_height;
     if (min_inliers > 0) settings.min_inliers = min_inliers;
     if (reloc_min_inliers > 0) settings.reloc_min_inliers = reloc_min_inliers;
+    if (guided_radius > 0) settings.guided_radius = guided_radius;
+    if (guided_ratio > 0) settings.guided_ratio = guided_ratio;
+    if (guided_max_distance > 0) settings.guided_max_distance = static_cast<int>(guided_max_distance);
     if (inlier_threshold > 0) settings.inlier_threshold = inlier_threshold;
     if (uav_inlier_threshold > 0) settings.uav_inlier_threshold = uav_inlier_threshold;
     settings.inlier_sigma_px = inlier_sigma_px;
     acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
     p.tracker.odom_fusion_gate = gate;
-    if (guided_radius > 0) p.tracker.guided_radius = guided_radius;
-    if (guided_ratio > 0) p.tracker.guided_ratio = guided_ratio;
-    if (guided_max_distance > 0) p.tracker.guided_max_distance = static_cast<int>(guided_max_distance);
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;
@@ -766,7 +757,6 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   }
   sim.onCamera([&](std::size_t i, const acslam::sim::CameraFrame& f) {
     Agent& a = agents[i];
-    ++a.frames;
     const auto& r = sim.robot(i);
     acslam::Pose2D odom = sim.odometry(i);
     const acslam::Pose2D* prior = &odom;

@@ -1,7 +1,6 @@
 #include "acslam/slam/pose_graph.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>

@@ -244,6 +244,20 @@ std::vector<std::pair<int, int>> matchOrbGuided(const cv::Mat& a, const std::vec
   return out;
 }
 
+std::vector<cv::Point2f> predictPixels(const RgbdFrame& a, const Eigen::Isometry3d& b_T_a, const PinholeCamera& camera,
+                                       double margin) {
+  std::vector<cv::Point2f> proj(a.points.size(), cv::Point2f(-1, -1));
+  for (std::size_t i = 0; i < proj.size(); ++i) {
+    if (!a.hasDepth(i)) continue;
+    const Eigen::Vector3d p = b_T_a * a.points[i];
+    if (p.z() < 0.05) continue;
+    const double u = camera.fx * p.x() / p.z() + camera.cx, v = camera.fy * p.y() / p.z() + camera.cy;
+    if (u < -margin || v < -margin || u > camera.width + margin || v > camera.height + margin) continue;
+    proj[i] = cv::Point2f(static_cast<float>(std::max(0.0, u)), static_cast<float>(std::max(0.0, v)));
+  }
+  return proj;
+}
+
 std::vector<std::pair<int, int>> matchOrb(const cv::Mat& a, const cv::Mat& b, double ratio, int max_distance) {
   CV_Assert(orbDescriptors(a) && orbDescriptors(b));
   std::vector<std::pair<int, int>> out;

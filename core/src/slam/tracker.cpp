@@ -35,18 +35,8 @@ RigidEstimate Tracker::estimateAgainst(const Keyframe& k, const RgbdFrame& frame
   std::vector<std::pair<int, int>> pairs;
   if (predicted && params_.guided_matching) {
     // where the keyframe's points should appear in the current image
-    const Eigen::Isometry3d cur_T_kf = predicted->inverse() * k.world_T_camera;
-    std::vector<cv::Point2f> proj(k.frame.points.size(), cv::Point2f(-1, -1));
-    for (std::size_t i = 0; i < proj.size(); ++i) {
-      if (!k.frame.hasDepth(i)) continue;
-      const Eigen::Vector3d p = cur_T_kf * k.frame.points[i];
-      if (p.z() < 0.05) continue;
-      const double u = camera_.fx * p.x() / p.z() + camera_.cx, v = camera_.fy * p.y() / p.z() + camera_.cy;
-      if (u < -params_.guided_radius || v < -params_.guided_radius || u > camera_.width + params_.guided_radius ||
-          v > camera_.height + params_.guided_radius)
-        continue;
-      proj[i] = cv::Point2f(static_cast<float>(std::max(0.0, u)), static_cast<float>(std::max(0.0, v)));
-    }
+    const std::vector<cv::Point2f> proj =
+        predictPixels(k.frame, predicted->inverse() * k.world_T_camera, camera_, params_.guided_radius);
     pairs = matchOrbGuided(k.frame.descriptors, proj, frame.descriptors, frame.keypoints, params_.guided_radius,
                            params_.guided_ratio, params_.guided_max_distance);
     if (static_cast<int>(pairs.size()) < 2 * params_.min_inliers) pairs.clear();

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 
@@ -74,6 +75,12 @@ inline int hamming32(const uint8_t* a, const uint8_t* b) {
 std::vector<std::pair<int, int>> matchOrbGuided(const cv::Mat& a, const std::vector<cv::Point2f>& predicted,
                                                 const cv::Mat& b, const std::vector<cv::KeyPoint>& b_keypoints,
                                                 double radius = 20.0, double ratio = 0.8, int max_distance = 64);
+
+// The predicted pixels for matchOrbGuided: where frame a's points with depth land in a camera
+// at b_T_a (a's frame seen from b's); (-1, -1) for points without depth, behind the camera or
+// more than `margin` px outside the image (clamped to it otherwise).
+std::vector<cv::Point2f> predictPixels(const RgbdFrame& a, const Eigen::Isometry3d& b_T_a, const PinholeCamera& camera,
+                                       double margin);
 
 // Brute-force Hamming matching with Lowe's ratio test and a distance cap: returns pairs
 // (index in a, index in b). On CPUs with AVX-512 VPOPCNTQ eight train descriptors are compared
