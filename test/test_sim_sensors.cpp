@@ -158,13 +158,17 @@ TEST(Camera, BlurSigmaBlursIntensityOnly) {
   EXPECT_NE(e.find("robots[0].camera.blur_sigma' = '6' is out of range [0, 5]"), std::string::npos) << e;
 }
 
-// The fast paths of Renderer::render (one 2D ray per column for level cameras, azimuth bins
-// for the overhead camera, both drawing the floor in a first pass and the texture from
-// per-surface tables) against the per-pixel ray marcher, on the shipped worlds from random
-// free poses.
+// The fast paths of Renderer::render against the per-pixel ray marcher, from random free
+// poses: level cameras (one 2D ray per column), cameras looking straight down (every solid
+// drawn face by face into a depth buffer) and tilted downward cameras (azimuth bins), on the
+// shipped worlds (boxes) and on a real map loaded as a world (map columns).
 TEST(Camera, FastRenderersAgreeWithThePerPixelRayMarcher) {
-  for (const std::string name : {"house", "warehouse"}) {
-    const auto w = openWorld(sourceDir() + "/worlds/" + name + ".yaml");
+  const std::vector<std::pair<std::string, std::string>> worlds = {
+      {"house", sourceDir() + "/worlds/house.yaml"},
+      {"warehouse", sourceDir() + "/worlds/warehouse.yaml"},
+      {"aws_house map", writeWorld("name: aws_house\nmap: " + houseMap() + "\nrobots: [{name: r, pose: [0.0, 0.0, 0.0]}]\n")}};
+  for (const auto& [name, path] : worlds) {
+    const auto w = openWorld(path);
     Renderer r(*w->geometry);
     std::vector<Point2D> free;
     const GridMap& gt = w->ground_truth;
@@ -172,18 +176,22 @@ TEST(Camera, FastRenderersAgreeWithThePerPixelRayMarcher) {
       for (int x = 0; x < gt.width(); x += 3)
         if (gt.at(x, y) == 0) free.push_back(gt.cellCenter(x, y));
     ASSERT_GT(free.size(), 1000u);
-    for (const bool overhead : {false, true}) {
+    // above the tallest solid (the condition of the path that draws faces)
+    const double altitude = w->geometry->maxHeight() + 1.5;
+    // down: the floor well inside the range; down_short: the floor beyond it (background);
+    // tilted: every ray descends; oblique: the upper rows look above the horizon and solids
+    // behind the camera are cut at its plane
+    for (const std::string kind : {"level", "down", "down_short", "tilted", "oblique"}) {
       CameraSpec spec;
-      if (overhead) {
-        spec.pitch_deg = -90.0;
-        spec.max_range = 8.0;  // the experiment's UAV range
+      double pitch = 0.0;
+      if (kind != "level") {
+        pitch = (kind == "tilted" ? -75.0 : kind == "oblique" ? -30.0 : -90.0) * M_PI / 180.0;
+        spec.max_range = kind == "down_short" ? altitude - 0.57 : 8.0;  // 8: the experiment's UAV range
       }
-      // above the tallest solid (the overhead path's condition), the floor well inside the range
-      const double altitude = w->geometry->maxHeight() + 1.5;
-      long depth_exact = 0, depth_5cm = 0, shade_same = 0, total = 0;
+      long depth_exact = 0, depth_5cm = 0, shade_same = 0, total = 0, no_depth = 0;
       for (int k = 0; k < 20; ++k) {
         const Point2D& q = free[(static_cast<std::size_t>(k) * 7919u) % free.size()];
-        const CameraPose pose{q.x, q.y, overhead ? altitude : 0.3, -3.0 + 0.3 * k, overhead ? -M_PI / 2 : 0.0};
+        const CameraPose pose{q.x, q.y, kind == "level" ? 0.3 : altitude, -3.0 + 0.3 * k, pitch};
         CameraFrame fast, ref;
         r.render(spec, pose, &fast);
         r.renderReference(spec, pose, &ref);
@@ -192,23 +200,26 @@ TEST(Camera, FastRenderersAgreeWithThePerPixelRayMarcher) {
           depth_exact += d <= 1e-4f;
           depth_5cm += d <= 0.05f;
           shade_same += fast.intensity.data[i] == ref.intensity.data[i];
+          no_depth += ref.depth.ptr<float>()[i] == 0.0f;
           ++total;
         }
       }
       const double exact = double(depth_exact) / total, near = double(depth_5cm) / total, same = double(shade_same) / total;
-      SCOPED_TRACE(name + (overhead ? " overhead" : " level"));
-      std::printf("%s %s: depth within 0.1 mm %.4f, within 5 cm %.4f, same intensity %.4f\n", name.c_str(),
-                  overhead ? "overhead" : "level", exact, near, same);
-      if (!overhead) {
+      SCOPED_TRACE(name + " " + kind);
+      std::printf("%s %s: depth within 0.1 mm %.5f, within 5 cm %.5f, same intensity %.5f (%ld of %ld differ; "
+                  "%ld without depth)\n",
+                  name.c_str(), kind.c_str(), exact, near, same, total - shade_same, total, no_depth);
+      if (kind == "level") {
         // a column's plane holds every ray of the column: the same hits, edges aside
-        EXPECT_GT(exact, 0.995);
-        EXPECT_GT(same, 0.99);
+        // (measured: 0.9992 or more in depth and intensity)
+        EXPECT_GT(exact, 0.998);
+        EXPECT_GT(same, 0.998);
       } else {
-        // each pixel's own ray gives its depth and texture position; occlusion is decided on
-        // the bin's vertical plane (1.5 deg wide), so pixels at occlusion edges may differ
-        // (measured: house 0.987 / 0.987, warehouse 0.983 / 0.983)
-        EXPECT_GT(exact, 0.975);
-        EXPECT_GT(same, 0.975);
+        // each face is drawn where its projection covers the pixel centres, the nearest kept:
+        // what each pixel's ray meets first, pixels on an edge aside (measured: at most 1 of
+        // the 384000 pixels differs)
+        EXPECT_LE(total - depth_exact, 20);
+        EXPECT_LE(total - shade_same, 20);
       }
     }
   }

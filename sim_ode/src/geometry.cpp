@@ -141,24 +141,6 @@ WorldGeometry::WorldGeometry(const WorldSpec& spec)
       y1 = std::max(y1, oy_ + (y + 1) * res_);
     }
   content_ = x1 >= x0 ? Bounds{x0, y0, x1, y1} : bounds();
-  top_h_.assign(static_cast<std::size_t>(w_) * h_, 0.0f);
-  top_src_.assign(static_cast<std::size_t>(w_) * h_, kTopFloor);
-  for (int y = 0; y < h_; ++y)
-    for (int x = 0; x < w_; ++x) {
-      const std::size_t i = idx(x, y);
-      if (wall_[i]) {
-        top_h_[i] = static_cast<float>(wall_height_);
-        top_src_[i] = kTopWall;
-      }
-      const double px = ox_ + (x + 0.5) * res_, py = oy_ + (y + 0.5) * res_;
-      for (const uint32_t* b = cellBoxesBegin(x, y); b != cellBoxesEnd(x, y); ++b) {
-        const Box& box = boxes_[*b];
-        if (box.zmax() > top_h_[i] && box.containsXY(px, py)) {
-          top_h_[i] = static_cast<float>(box.zmax());
-          top_src_[i] = static_cast<int32_t>(*b);
-        }
-      }
-    }
   // Euclidean distance transform of the free cells (solid cells are the zeros).
   cv::Mat free_mask(h_, w_, CV_8UC1);
   for (int y = 0; y < h_; ++y)

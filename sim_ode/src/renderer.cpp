@@ -198,6 +198,70 @@ Renderer::Renderer(const WorldGeometry& geometry) : g_(geometry), box_stamp_(geo
     box_tex_.push_back(makeTable(-hx, hx, -hy, hy, bx.texture, sid + 2u, 170));               // top
     box_tex_.push_back(makeTable(-hx, hx, -hy, hy, bx.texture, sid + 3u, 90));                // bottom
   }
+  buildDownSolids();
+}
+
+void Renderer::buildDownSolids() {
+  down_solids_.clear();
+  // The map columns as rectangles: a run of wall cells along a row, extended over the next rows
+  // while the whole run is wall (and not yet taken).
+  const int W = g_.width(), H = g_.height();
+  const double res = g_.resolution(), ox = g_.originX(), oy = g_.originY();
+  std::vector<uint8_t> taken(static_cast<std::size_t>(W) * H, 0);
+  auto free_wall = [&](int x, int y) { return g_.wallCell(x, y) && !taken[static_cast<std::size_t>(y) * W + x]; };
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (!free_wall(x, y)) continue;
+      int x1 = x;
+      while (x1 + 1 < W && free_wall(x1 + 1, y)) ++x1;
+      int y1 = y;
+      for (;;) {
+        if (y1 + 1 >= H) break;
+        bool run = true;
+        for (int xx = x; xx <= x1 && run; ++xx) run = free_wall(xx, y1 + 1);
+        if (!run) break;
+        ++y1;
+      }
+      for (int yy = y; yy <= y1; ++yy)
+        std::fill(taken.begin() + static_cast<std::ptrdiff_t>(yy) * W + x, taken.begin() + static_cast<std::ptrdiff_t>(yy) * W + x1 + 1, 1);
+      down_solids_.push_back({ox + 0.5 * (x + x1 + 1) * res, oy + 0.5 * (y + y1 + 1) * res, 0.5 * (x1 + 1 - x) * res,
+                              0.5 * (y1 + 1 - y) * res, 1.0, 0.0, 0.0, g_.wallHeight(), -1});
+    }
+  for (std::size_t k = 0; k < g_.boxes().size(); ++k) {
+    const Box& b = g_.boxes()[k];
+    const uint32_t id = static_cast<uint32_t>(k);
+    down_solids_.push_back({b.center[0], b.center[1], 0.5 * b.size[0], 0.5 * b.size[1], g_.boxCos(id), g_.boxSin(id),
+                            b.zmin(), b.zmax(), static_cast<int32_t>(k)});
+  }
+  // buckets of bucket_size_ over the raster's bounds
+  const Bounds bb = g_.bounds();
+  bucket_w_ = std::max(1, static_cast<int>(std::ceil((bb.max_x - bb.min_x) / bucket_size_)));
+  bucket_h_ = std::max(1, static_cast<int>(std::ceil((bb.max_y - bb.min_y) / bucket_size_)));
+  auto range = [&](const DownSolid& d, int* x0, int* x1, int* y0, int* y1) {
+    const double ex = std::fabs(d.c) * d.hx + std::fabs(d.s) * d.hy, ey = std::fabs(d.s) * d.hx + std::fabs(d.c) * d.hy;
+    *x0 = std::clamp(static_cast<int>(std::floor((d.cx - ex - bb.min_x) / bucket_size_)), 0, bucket_w_ - 1);
+    *x1 = std::clamp(static_cast<int>(std::floor((d.cx + ex - bb.min_x) / bucket_size_)), 0, bucket_w_ - 1);
+    *y0 = std::clamp(static_cast<int>(std::floor((d.cy - ey - bb.min_y) / bucket_size_)), 0, bucket_h_ - 1);
+    *y1 = std::clamp(static_cast<int>(std::floor((d.cy + ey - bb.min_y) / bucket_size_)), 0, bucket_h_ - 1);
+  };
+  bucket_begin_.assign(static_cast<std::size_t>(bucket_w_) * bucket_h_ + 1, 0);
+  for (const DownSolid& d : down_solids_) {
+    int x0, x1, y0, y1;
+    range(d, &x0, &x1, &y0, &y1);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) ++bucket_begin_[static_cast<std::size_t>(y) * bucket_w_ + x + 1];
+  }
+  for (std::size_t k = 1; k < bucket_begin_.size(); ++k) bucket_begin_[k] += bucket_begin_[k - 1];
+  bucket_ids_.assign(bucket_begin_.back(), 0);
+  std::vector<uint32_t> fill(bucket_begin_.begin(), bucket_begin_.end() - 1);
+  for (std::size_t k = 0; k < down_solids_.size(); ++k) {
+    int x0, x1, y0, y1;
+    range(down_solids_[k], &x0, &x1, &y0, &y1);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) bucket_ids_[fill[static_cast<std::size_t>(y) * bucket_w_ + x]++] = static_cast<uint32_t>(k);
+  }
+  solid_stamp_.assign(down_solids_.size(), 0);
+  solid_stamp_now_ = 0;
 }
 
 inline uint8_t Renderer::floorShade(double x, double y) const { return floor_tex_.at(x, y); }
@@ -297,166 +361,253 @@ inline uint8_t Renderer::shadeHorizontal(int kind, uint32_t box, double x, doubl
 
 void Renderer::render(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
   if (std::fabs(pose.pitch) < 1e-9) renderLevel(spec, pose, out);
-  else if (!renderOverhead(spec, pose, out)) renderGeneric(spec, pose, out);
+  else if (!renderAbove(spec, pose, out)) renderGeneric(spec, pose, out);
 }
 
 namespace {
-constexpr int kOverheadBins = 240;  // 1.5 degree azimuth bins: occlusion edges within 5 cm at 3.6 m
-}  // namespace
 
-const Renderer::OverheadLayout& Renderer::overheadLayout(const CameraSpec& spec, double pitch) {
-  if (overhead_.width == spec.width && overhead_.height == spec.height && overhead_.fx == spec.fx() &&
-      overhead_.pitch == pitch)
-    return overhead_;
-  OverheadLayout L;
-  L.width = spec.width;
-  L.height = spec.height;
-  L.fx = spec.fx();
-  L.pitch = pitch;
-  L.valid = true;
-  CameraPose p0;
-  p0.pitch = pitch;
-  const Eigen::Matrix3d R = p0.toIsometry().linear();
-  std::vector<std::pair<int, OverheadPixel>> tmp;
-  tmp.reserve(static_cast<std::size_t>(spec.width) * spec.height);
-  for (int v = 0; v < spec.height; ++v)
-    for (int u = 0; u < spec.width; ++u) {
-      const Eigen::Vector3d d = R * Eigen::Vector3d((u - spec.cx()) / spec.fx(), (v - spec.cy()) / spec.fy(), 1.0);
-      if (d.z() > -1e-6) L.valid = false;  // a ray that does not descend: not an overhead camera
-      const double h = std::hypot(d.x(), d.y());
-      OverheadPixel px;
-      px.inv_dz = static_cast<float>(1.0 / -d.z());
-      px.rho = static_cast<float>(h / -d.z());
-      px.k = h > 1e-12 ? static_cast<float>(1.0 / h) : 0.0f;
-      px.cos_a = h > 1e-12 ? static_cast<float>(d.x() / h) : 1.0f;
-      px.sin_a = h > 1e-12 ? static_cast<float>(d.y() / h) : 0.0f;
-      px.index = v * spec.width + u;
-      int bin = static_cast<int>(std::floor((std::atan2(d.y(), d.x()) + M_PI) / (2 * M_PI) * kOverheadBins));
-      bin = std::min(std::max(bin, 0), kOverheadBins - 1);
-      tmp.emplace_back(bin, px);
+struct ImagePoint {
+  double u, v;
+};
+
+// Calls span(v, u0, u1) for every image row v whose pixel centres (u, v), u0 <= u <= u1, lie in
+// the convex polygon p[0..n): a centre on an edge belongs to the polygon on its right (below,
+// for a horizontal edge), so polygons that share an edge neither overlap nor leave a gap.
+template <class Span>
+void rasterizeConvex(const ImagePoint* p, int n, int width, int height, Span&& span) {
+  double vmin = p[0].v, vmax = p[0].v;
+  for (int k = 1; k < n; ++k) {
+    vmin = std::min(vmin, p[k].v);
+    vmax = std::max(vmax, p[k].v);
+  }
+  if (!(vmax > -1.0) || !(vmin < height)) return;  // also rejects NaN
+  // clamped before the conversion: a vertex near the camera's plane projects far away
+  const int v0 = static_cast<int>(std::ceil(std::max(vmin, 0.0)));
+  const int v1 = static_cast<int>(std::ceil(std::min(vmax, static_cast<double>(height)))) - 1;
+  // each edge with its endpoints ordered by v (and then u): a shared edge gives both polygons
+  // the same crossing for every row
+  struct Edge {
+    double v_top, v_bottom, u_top, slope;
+  };
+  Edge edges[8];
+  int ne = 0;
+  for (int k = 0; k < n; ++k) {
+    ImagePoint a = p[k], b = p[(k + 1) % n];
+    if (a.v == b.v) continue;
+    if (a.v > b.v || (a.v == b.v && a.u > b.u)) std::swap(a, b);
+    edges[ne++] = {a.v, b.v, a.u, (b.u - a.u) / (b.v - a.v)};
+  }
+  for (int v = v0; v <= v1; ++v) {
+    double ul = kInf, ur = -kInf;
+    for (int k = 0; k < ne; ++k) {
+      const Edge& e = edges[k];
+      if (v < e.v_top || v >= e.v_bottom) continue;
+      const double u = e.u_top + (v - e.v_top) * e.slope;
+      ul = std::min(ul, u);
+      ur = std::max(ur, u);
     }
-  std::sort(tmp.begin(), tmp.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first < b.first : a.second.rho < b.second.rho;
-  });
-  L.bin_begin.assign(kOverheadBins + 1, 0);
-  for (const auto& t : tmp) ++L.bin_begin[static_cast<std::size_t>(t.first) + 1];
-  for (int b = 0; b < kOverheadBins; ++b) L.bin_begin[b + 1] += L.bin_begin[b];
-  for (const auto& t : tmp) L.pixels.push_back(t.second);
-  L.raster.resize(L.pixels.size());
-  for (const OverheadPixel& p : L.pixels) L.raster[static_cast<std::size_t>(p.index)] = p;
-  L.bin_angle.resize(kOverheadBins);
-  for (int b = 0; b < kOverheadBins; ++b) L.bin_angle[b] = static_cast<float>(-M_PI + (b + 0.5) * 2 * M_PI / kOverheadBins);
-  overhead_ = std::move(L);
-  return overhead_;
+    if (!(ul < ur)) continue;
+    const int u0 = static_cast<int>(std::ceil(std::max(ul, 0.0)));
+    const int u1 = static_cast<int>(std::ceil(std::min(ur, static_cast<double>(width)))) - 1;
+    if (u0 <= u1) span(v, u0, u1);
+  }
 }
 
-bool Renderer::renderOverhead(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
+}  // namespace
+
+bool Renderer::renderAbove(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
   const double cz = pose.z;
   if (cz <= g_.maxHeight() + 1e-6) return false;
-  const OverheadLayout& L = overheadLayout(spec, pose.pitch);
-  if (!L.valid) return false;
-  out->depth.create(spec.height, spec.width, CV_32FC1);
-  out->intensity.create(spec.height, spec.width, CV_8UC1);
+  const int W = spec.width, H = spec.height;
+  out->depth.create(H, W, CV_32FC1);
+  out->intensity.create(H, W, CV_8UC1);
   float* depth = out->depth.ptr<float>(0);
   uint8_t* shade = out->intensity.ptr<uint8_t>(0);
-  const double res = g_.resolution();
-  const double cyaw = std::cos(pose.yaw), syaw = std::sin(pose.yaw);
-  const float min_r = static_cast<float>(spec.min_range), max_r = static_cast<float>(spec.max_range);
-  // Pass 1, in raster order: every pixel sees the floor. Pass 2 (the bins) only overwrites
-  // the pixels whose rays meet a solid first.
-  for (const OverheadPixel& p : L.raster) {
-    const double t = cz * p.inv_dz, rh = cz * p.rho;
-    const double dx = cyaw * p.cos_a - syaw * p.sin_a, dy = syaw * p.cos_a + cyaw * p.sin_a;
-    const float tf = static_cast<float>(t);
-    depth[p.index] = (tf >= min_r && tf <= max_r) ? tf : 0.0f;
-    shade[p.index] = floorShade(pose.x + rh * dx, pose.y + rh * dy);
+  const double fx = spec.fx(), fy = spec.fy(), ccx = spec.cx(), ccy = spec.cy();
+  const Eigen::Matrix3d R = pose.toIsometry().linear();  // columns: the optical x, y, z axes
+  const Eigen::Vector3d C(pose.x, pose.y, cz);
+  // The ray of pixel (u, v) per metre of depth is D = R (a, b, 1), a = (u - cx) / fx,
+  // b = (v - cy) / fy. The optical x axis is horizontal (no roll), so D's height rate dz
+  // depends on the row alone, and within a row D's horizontal part is affine in a.
+  down_a_.resize(static_cast<std::size_t>(W));
+  for (int u = 0; u < W; ++u) down_a_[static_cast<std::size_t>(u)] = (u - ccx) / fx;
+  const double* A = down_a_.data();
+  const double xx = R(0, 0), xy = R(1, 0);  // D's horizontal part = (xx, xy) a + row_x, row_y
+  using Row = DownRow;
+  std::vector<Row>& rows = down_rows_;
+  rows.resize(static_cast<std::size_t>(H));
+  for (int v = 0; v < H; ++v) {
+    const double b = (v - ccy) / fy;
+    rows[static_cast<std::size_t>(v)] = {b, R(0, 1) * b + R(0, 2), R(1, 1) * b + R(1, 2), R(2, 1) * b + R(2, 2)};
   }
-  for (int b = 0; b < kOverheadBins; ++b) {
-    uint32_t i = L.bin_begin[static_cast<std::size_t>(b)];
-    const uint32_t end = L.bin_begin[static_cast<std::size_t>(b) + 1];
-    if (i == end) continue;
-    const double a = pose.yaw + L.bin_angle[static_cast<std::size_t>(b)];
-    const double ex = std::cos(a), ey = std::sin(a);
-    // Assigns the pixels whose rays enter the surface of height H between r_b and r_e: the
-    // ray of a pixel with rho (horizontal per unit descent) is below height H at r_e when
-    // rho <= r_e / (cz - H); it entered through the side at r_b or through the top.
-    auto assign = [&](double r_b, double r_e, double H, int32_t src, int face, int cx, int cy) {
-      const double drop = cz - H;
-      const double g = r_e / drop;
-      if (src == WorldGeometry::kTopFloor) {  // pass 1 drew these
-        while (i < end && L.pixels[i].rho <= g) ++i;
-        return;
+  // The floor first, where the row's rays descend (depth cz / -dz); the rest of the image sees
+  // nothing (infinite depth, the background below). The depth image is the depth buffer until
+  // the end.
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int v = 0; v < H; ++v) {
+    const Row& r = rows[static_cast<std::size_t>(v)];
+    float* drow = depth + static_cast<std::ptrdiff_t>(v) * W;
+    uint8_t* srow = shade + static_cast<std::ptrdiff_t>(v) * W;
+    if (!(r.dz < 0.0)) {
+      std::fill(drow, drow + W, inf);
+      continue;
+    }
+    const double t = cz / -r.dz;
+    const float tf = static_cast<float>(t);
+    for (int u = 0; u < W; ++u) {
+      drow[u] = tf;
+      srow[u] = floorShade(pose.x + t * (xx * A[u] + r.rx), pose.y + t * (xy * A[u] + r.ry));
+    }
+  }
+  // The solids that may be seen: the frustum (cut at the range) holds every visible point, and
+  // so does the part above the floor when every corner ray meets the floor; candidates are the
+  // solids whose footprint's bounding box meets that region's.
+  double fx0 = pose.x, fx1 = pose.x, fy0 = pose.y, fy1 = pose.y;
+  bool corners_descend = true;
+  for (const double b : {(0 - ccy) / fy, (H - 1 - ccy) / fy})
+    corners_descend = corners_descend && R(2, 1) * b + R(2, 2) < 0.0;
+  for (const double a : {A[0], A[W - 1]})
+    for (const double b : {(0 - ccy) / fy, (H - 1 - ccy) / fy}) {
+      const Eigen::Vector3d d = R * Eigen::Vector3d(a, b, 1.0);
+      const double t = corners_descend ? cz / -d.z() : spec.max_range;
+      fx0 = std::min(fx0, pose.x + t * d.x());
+      fx1 = std::max(fx1, pose.x + t * d.x());
+      fy0 = std::min(fy0, pose.y + t * d.y());
+      fy1 = std::max(fy1, pose.y + t * d.y());
+    }
+  const Bounds bb = g_.bounds();
+  auto bucket = [&](double x, double lo, int n) {
+    return static_cast<int>(std::clamp(std::floor((x - lo) / bucket_size_), 0.0, n - 1.0));
+  };
+  const int bx0 = bucket(fx0, bb.min_x, bucket_w_), bx1 = bucket(fx1, bb.min_x, bucket_w_);
+  const int by0 = bucket(fy0, bb.min_y, bucket_h_), by1 = bucket(fy1, bb.min_y, bucket_h_);
+  if (++solid_stamp_now_ == 0) {
+    std::fill(solid_stamp_.begin(), solid_stamp_.end(), 0);
+    solid_stamp_now_ = 1;
+  }
+  down_candidates_.clear();
+  for (int y = by0; y <= by1; ++y)
+    for (int x = bx0; x <= bx1; ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * bucket_w_ + x;
+      for (uint32_t i = bucket_begin_[k]; i < bucket_begin_[k + 1]; ++i) {
+        const uint32_t id = bucket_ids_[i];
+        if (solid_stamp_[id] == solid_stamp_now_) continue;
+        solid_stamp_[id] = solid_stamp_now_;
+        const DownSolid& d = down_solids_[id];
+        const double ex = std::fabs(d.c) * d.hx + std::fabs(d.s) * d.hy, ey = std::fabs(d.s) * d.hx + std::fabs(d.c) * d.hy;
+        if (d.cx + ex < fx0 || d.cx - ex > fx1 || d.cy + ey < fy0 || d.cy - ey > fy1) continue;
+        down_candidates_.push_back(id);
       }
-      while (i < end && L.pixels[i].rho <= g) {
-        const OverheadPixel& p = L.pixels[i];
-        // the pixel's own horizontal direction: exact texture position and side distance
-        const double dx = cyaw * p.cos_a - syaw * p.sin_a, dy = syaw * p.cos_a + cyaw * p.sin_a;
-        // Where the pixel's own ray enters the solid that the bin's ray entered at r_b (the
-        // map cell, or the box); the bin's r_b when the pixel's ray misses it.
-        double r_in = r_b;
-        int f = face < 0 ? 0 : face;
-        if (src == WorldGeometry::kTopWall) {
-          const double bx0 = g_.originX() + cx * res, by0 = g_.originY() + cy * res;
-          double s_a = 0.0, s_b = kInf;
-          int fa;
-          // entered from outside (a camera above the cell keeps the bin's distance)
-          if (clipToRect(pose.x, pose.y, dx, dy, {bx0, by0, bx0 + res, by0 + res}, &s_a, &s_b, &fa) && fa >= 0) {
-            r_in = s_a;
-            f = fa;
-          }
-        } else {
-          double t0, t1;
-          int fb;
-          if (boxSlab2D(static_cast<uint32_t>(src), pose.x, pose.y, dx, dy, &t0, &t1, &fb) && t0 >= 0.0) {
-            r_in = t0;
-            f = fb;
-          } else {
-            f = -1;  // face from the hit point below
-          }
-        }
-        const double t_top = drop * p.inv_dz, t_side = r_in * p.k;
-        const bool side = t_side > t_top;
-        const double t = side ? t_side : t_top;
-        const double rh = side ? r_in : drop * p.rho;
-        const double x = pose.x + rh * dx, y = pose.y + rh * dy;
-        uint8_t s;
-        if (!side) {
-          s = shadeHorizontal(src == WorldGeometry::kTopWall ? 0 : 1, static_cast<uint32_t>(std::max(src, 0)), x, y, true);
-        } else if (src == WorldGeometry::kTopWall) {
-          s = shadeSide(Interval{r_in, r_e, 0, H, 0, f, 0}, x, y, cz - t / p.inv_dz);
-        } else {
-          const uint32_t id = static_cast<uint32_t>(src);
-          const Box& bx = g_.boxes()[id];
-          if (f < 0) {
-            const double c = g_.boxCos(id), sn = g_.boxSin(id);
-            const double lx = c * (x - bx.center[0]) + sn * (y - bx.center[1]);
-            const double ly = -sn * (x - bx.center[0]) + c * (y - bx.center[1]);
-            f = std::fabs(lx) / bx.size[0] > std::fabs(ly) / bx.size[1] ? 0 : 1;
-          }
-          s = shadeSide(Interval{r_in, r_e, bx.zmin(), bx.zmax(), 1, f, id}, x, y, cz - t / p.inv_dz);
-        }
+    }
+  // Faces in camera coordinates, clipped to depth >= kNear and projected.
+  constexpr double kNear = 1e-4;
+  auto draw = [&](const Eigen::Vector3d* world, int n, auto&& span) {
+    Eigen::Vector3d cam[4], clipped[8];
+    bool all_in = true;
+    for (int k = 0; k < n; ++k) {
+      cam[k] = R.transpose() * (world[k] - C);
+      all_in = all_in && cam[k].z() >= kNear;
+    }
+    int m = 0;
+    if (all_in) {
+      for (int k = 0; k < n; ++k) clipped[m++] = cam[k];
+    } else {  // Sutherland-Hodgman against the near plane
+      for (int k = 0; k < n; ++k) {
+        const Eigen::Vector3d& p = cam[k];
+        const Eigen::Vector3d& q = cam[(k + 1) % n];
+        const bool pin = p.z() >= kNear, qin = q.z() >= kNear;
+        if (pin) clipped[m++] = p;
+        if (pin != qin) clipped[m++] = p + (q - p) * ((kNear - p.z()) / (q.z() - p.z()));
+      }
+      if (m < 3) return;
+    }
+    ImagePoint img[8];
+    for (int k = 0; k < m; ++k)
+      img[k] = {ccx + fx * clipped[k].x() / clipped[k].z(), ccy + fy * clipped[k].y() / clipped[k].z()};
+    rasterizeConvex(img, m, W, H, span);
+  };
+  for (const uint32_t id : down_candidates_) {
+    const DownSolid& d = down_solids_[id];
+    const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
+    Eigen::Vector3d top[4], bottom[4];
+    for (int k = 0; k < 4; ++k) {
+      const double x = d.cx + d.c * lc[k][0] - d.s * lc[k][1], y = d.cy + d.s * lc[k][0] + d.c * lc[k][1];
+      top[k] = Eigen::Vector3d(x, y, d.zhi);
+      bottom[k] = Eigen::Vector3d(x, y, std::max(d.zlo, 0.0));
+    }
+    const bool map = d.box < 0;
+    const uint32_t box = map ? 0u : static_cast<uint32_t>(d.box);
+    // top, at depth (cz - zhi) / -dz
+    {
+      const TexTable& tex = map ? wall_top_tex_ : boxTable(box, 2);
+      const double drop = cz - d.zhi;
+      draw(top, 4, [&](int v, int u0, int u1) {
+        const Row& r = rows[static_cast<std::size_t>(v)];
+        if (!(r.dz < 0.0)) return;
+        const double t = drop / -r.dz;
         const float tf = static_cast<float>(t);
-        depth[p.index] = (tf >= min_r && tf <= max_r) ? tf : 0.0f;
-        shade[p.index] = s;
-        ++i;
-      }
-    };
-    // March outward through the height map, jumping over free floor with the distance field.
-    const double r_end = cz * L.pixels[end - 1].rho + res;
-    double s0 = 0.0, s1 = r_end;
-    if (clipToRect(pose.x, pose.y, ex, ey, g_.bounds(), &s0, &s1) && s0 > 0)
-      assign(0.0, s0, 0.0, WorldGeometry::kTopFloor, -1, 0, 0);  // before the raster: floor
-    walkCells(
-        g_, pose.x, pose.y, ex, ey, 0.0, r_end,
-        [&](int cx, int cy, double sa, double sb, int face) {
-          assign(sa, sb, g_.topHeight(cx, cy), g_.topSource(cx, cy), face, cx, cy);
-          return i < end;
-        },
-        [&](double sa, double sb) {
-          assign(sa, sb, 0.0, WorldGeometry::kTopFloor, -1, 0, 0);
-          return i < end;
+        float* drow = depth + static_cast<std::ptrdiff_t>(v) * W;
+        uint8_t* srow = shade + static_cast<std::ptrdiff_t>(v) * W;
+        for (int u = u0; u <= u1; ++u) {
+          if (!(tf < drow[u])) continue;
+          drow[u] = tf;
+          const double x = pose.x + t * (xx * A[u] + r.rx), y = pose.y + t * (xy * A[u] + r.ry);
+          if (map) {
+            srow[u] = tex.at(x, y);
+          } else {
+            const double rx = x - d.cx, ry = y - d.cy;
+            srow[u] = tex.at(d.c * rx + d.s * ry, -d.s * rx + d.c * ry);
+          }
+        }
+      });
+    }
+    // sides: local axis k (0: x, 1: y) and outward sign, seen when the camera is outside the
+    // side's plane n . (X - centre) = half[k]; depth (half[k] - n . (C - centre)) / (n . D)
+    const double rcx = pose.x - d.cx, rcy = pose.y - d.cy;
+    const double lcam[2] = {d.c * rcx + d.s * rcy, -d.s * rcx + d.c * rcy};
+    const double half[2] = {d.hx, d.hy};
+    static constexpr int kSideCorners[2][2][2] = {{{0, 3}, {1, 2}}, {{0, 1}, {2, 3}}};
+    for (int k = 0; k < 2; ++k)
+      for (int sgn = 0; sgn < 2; ++sgn) {
+        const double sigma = sgn == 0 ? 1.0 : -1.0;
+        if (!(sigma * lcam[k] > half[k])) continue;
+        const double nx = k == 0 ? sigma * d.c : -sigma * d.s, ny = k == 0 ? sigma * d.s : sigma * d.c;
+        const double num = half[k] - (nx * rcx + ny * rcy);  // < 0
+        const double beta = nx * xx + ny * xy;                // n . D = beta a + n . (row_x, row_y)
+        const int i0 = kSideCorners[k][sgn][0], i1 = kSideCorners[k][sgn][1];
+        const Eigen::Vector3d quad[4] = {top[i0], top[i1], bottom[i1], bottom[i0]};
+        const TexTable& tex = map ? wall_side_tex_[k] : boxTable(box, k);
+        draw(quad, 4, [&](int v, int u0, int u1) {
+          const Row& r = rows[static_cast<std::size_t>(v)];
+          const double alpha = nx * r.rx + ny * r.ry;
+          float* drow = depth + static_cast<std::ptrdiff_t>(v) * W;
+          uint8_t* srow = shade + static_cast<std::ptrdiff_t>(v) * W;
+          for (int u = u0; u <= u1; ++u) {
+            const double t = num / (alpha + beta * A[u]);
+            const float tf = static_cast<float>(t);
+            if (!(tf > 0.0f && tf < drow[u])) continue;
+            drow[u] = tf;
+            const double x = pose.x + t * (xx * A[u] + r.rx), y = pose.y + t * (xy * A[u] + r.ry), z = cz + t * r.dz;
+            if (map) {
+              srow[u] = tex.at(k == 0 ? y : x, z);
+            } else {
+              const double rx = x - d.cx, ry = y - d.cy;
+              srow[u] = tex.at(k == 0 ? -d.s * rx + d.c * ry : d.c * rx + d.s * ry, z);
+            }
+          }
         });
-    assign(0.0, kInf, 0.0, WorldGeometry::kTopFloor, -1, 0, 0);  // the rest: floor beyond the raster
+      }
+  }
+  // beyond the range (or nothing at all): no depth and the plain background, as the other
+  // paths draw it; nearer than the range: no depth, the surface's shade
+  const float min_r = static_cast<float>(spec.min_range), max_r = static_cast<float>(spec.max_range);
+  for (int i = 0; i < W * H; ++i) {
+    if (depth[i] > max_r) {
+      depth[i] = 0.0f;
+      shade[i] = 200;
+    } else if (depth[i] < min_r) {
+      depth[i] = 0.0f;
+    }
   }
   return true;
 }
@@ -628,12 +779,15 @@ void Renderer::renderGeneric(const CameraSpec& spec, const CameraPose& pose, Cam
             if (best <= sa) return false;
             if (g_.wallCell(cx, cy)) {
               const double za = cz + m * sa;
-              if (za >= 0 && za <= Hw) {
+              // a walk that starts in this cell (at the height of the tallest solid, s0 > 0)
+              // entered it from above: its top, even when za rounds to just below Hw
+              const bool from_above = face < 0 && s0 > 0 && sa <= s0 && m < 0;
+              if (za >= 0 && za <= Hw && !from_above) {
                 best = sa;
                 Interval iv{sa, sb, 0, Hw, 0, face < 0 ? 0 : face, 0};
                 shade = shadeSide(iv, pose.x + ex * sa, pose.y + ey * sa, za);
-              } else if (za > Hw && m < 0) {
-                const double st = (Hw - cz) / m;
+              } else if ((za > Hw || from_above) && m < 0) {
+                const double st = std::max(sa, (Hw - cz) / m);
                 if (st <= sb && st < best) {
                   best = st;
                   shade = shadeHorizontal(0, 0, pose.x + ex * st, pose.y + ey * st, true);
@@ -671,6 +825,7 @@ void Renderer::renderGeneric(const CameraSpec& spec, const CameraPose& pose, Cam
           shade = shadeHorizontal(2, 0, pose.x + ex * s_floor, pose.y + ey * s_floor, true);
         }
         t_hit = best / hn;
+        if (t_hit > spec.max_range) shade = 200;  // beyond the range: the background, as the fast paths draw it
       }
       depth_row[u] = (t_hit >= spec.min_range && t_hit <= spec.max_range) ? static_cast<float>(t_hit) : 0.0f;
       shade_row[u] = shade;

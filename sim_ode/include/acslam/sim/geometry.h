@@ -54,13 +54,6 @@ class WorldGeometry {
   // Distance (in cells) from each cell's centre to the nearest cell holding a solid; ray casts
   // jump over free space with it.
   float freeDistance(int cx, int cy) const { return free_dist_[idx(cx, cy)]; }
-  // Height map for cameras above every solid: the highest top over each cell (a solid covers
-  // a cell when the cell centre lies in its footprint; map columns cover their cell) and what
-  // it is (kTopFloor, kTopWall or a box index).
-  static constexpr int32_t kTopFloor = -1;
-  static constexpr int32_t kTopWall = -2;
-  float topHeight(int cx, int cy) const { return top_h_[idx(cx, cy)]; }
-  int32_t topSource(int cx, int cy) const { return top_src_[idx(cx, cy)]; }
   // Bounding box of the solids (walls and boxes), for patterns such as the UAV's lawnmower.
   Bounds contentBounds() const { return content_; }
   double floorTexture() const { return floor_texture_; }
@@ -86,8 +79,6 @@ class WorldGeometry {
   std::vector<Box> boxes_;
   std::vector<double> box_cs_;
   std::vector<float> free_dist_;
-  std::vector<float> top_h_;
-  std::vector<int32_t> top_src_;
   Bounds content_;
 };
 

@@ -2,8 +2,11 @@
 // physics collides with). A level camera (pitch 0) is rendered one 2D ray per image column:
 // each column of a level pinhole camera is a vertical plane, so one walk through the raster
 // gives every solid in that plane and each pixel row is resolved analytically from them.
-// Other cameras (the UAV's, looking down) march each pixel's ray through the raster from the
-// height of the tallest solid. Intensity is a deterministic procedural texture on every
+// A camera above every solid (the UAV's) draws the solids face by face into a depth buffer:
+// they are all cuboids (the boxes, and the map columns merged into rectangles), each face's
+// pixels are those whose centres its projection covers, each with its own ray's depth and
+// texture position. Any other camera marches each pixel's ray through the raster (the slow
+// reference the fast paths are tested against). Intensity is a deterministic procedural texture on every
 // surface (random gray squares whose density is the surface's `texture`), so that ORB finds
 // many keypoints on textured surfaces and few on plain ones.
 #pragma once
@@ -86,27 +89,32 @@ class Renderer {
                         double m_bottom);
   void renderLevel(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
   void renderGeneric(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
-  // Cameras above every solid whose rays all descend (the UAV's): voxel-space rendering of
-  // the height map along vertical planes (azimuth bins of the pixels' rays).
-  bool renderOverhead(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
-  struct OverheadPixel {
-    float rho;       // horizontal distance per metre of descent
-    float k;         // depth per metre of horizontal distance
-    float inv_dz;    // depth per metre of descent
-    float cos_a, sin_a;  // horizontal direction relative to the camera's yaw
-    int32_t index;   // v * width + u
+  // Cameras above every solid (the UAV's): every solid is a cuboid (the boxes, and the map
+  // columns merged into rectangles), drawn face by face into a depth buffer over the floor,
+  // each pixel's depth and texture position from its own ray.
+  bool renderAbove(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
+  struct DownSolid {
+    double cx, cy;    // footprint centre
+    double hx, hy;    // half sizes along the solid's own axes
+    double c, s;      // cos, sin of its yaw
+    double zlo, zhi;
+    int32_t box;      // box index, or -1 for map columns (the map's world-aligned textures)
   };
-  struct OverheadLayout {
-    int width = 0, height = 0;
-    double fx = 0, pitch = 0;
-    std::vector<uint32_t> bin_begin;    // pixels of bin b: [bin_begin[b], bin_begin[b + 1])
-    std::vector<OverheadPixel> pixels;  // sorted by (bin, rho)
-    std::vector<OverheadPixel> raster;  // the same, in raster order
-    std::vector<float> bin_angle;
-    bool valid = false;
+  void buildDownSolids();
+  std::vector<DownSolid> down_solids_;
+  // solids per 1 m bucket of the raster's bounds (a solid in every bucket its footprint's
+  // bounding box overlaps)
+  double bucket_size_ = 1.0;
+  int bucket_w_ = 0, bucket_h_ = 0;
+  std::vector<uint32_t> bucket_begin_, bucket_ids_;
+  std::vector<uint32_t> solid_stamp_;
+  uint32_t solid_stamp_now_ = 0;
+  std::vector<uint32_t> down_candidates_;
+  std::vector<double> down_a_;  // (u - cx) / fx
+  struct DownRow {
+    double b, rx, ry, dz;
   };
-  const OverheadLayout& overheadLayout(const CameraSpec& spec, double pitch);
-  OverheadLayout overhead_;
+  std::vector<DownRow> down_rows_;
   bool boxSlab2D(uint32_t box, double px, double py, double dx, double dy, double* t0, double* t1, int* face) const;
   uint8_t shadeSide(const Interval& iv, double x, double y, double z) const;
   uint8_t shadeHorizontal(int kind, uint32_t box, double x, double y, bool top) const;
