@@ -296,35 +296,135 @@ bool Renderer::boxSlab2D(uint32_t id, double px, double py, double dx, double dy
   return true;
 }
 
-void Renderer::collectIntervals(double px, double py, double dx, double dy, double s_max, double cz, double m_top,
-                                double m_bottom) {
+bool Renderer::solidSlab2D(const DownSolid& d, double px, double py, double dx, double dy, double* t0, double* t1,
+                           int* face) {
+  const double rx = px - d.cx, ry = py - d.cy;
+  const double p[2] = {d.c * rx + d.s * ry, -d.s * rx + d.c * ry};
+  const double q[2] = {d.c * dx + d.s * dy, -d.s * dx + d.c * dy};
+  const double h[2] = {d.hx, d.hy};
+  double lo = -kInf, hi = kInf;
+  int f = 0;
+  for (int k = 0; k < 2; ++k) {
+    if (std::fabs(q[k]) < 1e-12) {
+      if (std::fabs(p[k]) > h[k]) return false;
+      continue;
+    }
+    double ta = (-h[k] - p[k]) / q[k], tb = (h[k] - p[k]) / q[k];
+    if (ta > tb) std::swap(ta, tb);
+    if (ta > lo) {
+      lo = ta;
+      f = k;
+    }
+    hi = std::min(hi, tb);
+  }
+  if (lo > hi || hi < 0) return false;
+  *t0 = lo;
+  *t1 = hi;
+  *face = f;
+  return true;
+}
+
+void Renderer::gatherColumnSolids(const CameraPose& pose, const CameraSpec& spec, const LevelScratch& L) {
+  const int W = spec.width;
+  const double fwd_x = std::cos(pose.yaw), fwd_y = std::sin(pose.yaw), right_x = fwd_y, right_y = -fwd_x;
+  const double fx = spec.fx(), ccx = spec.cx();
+  // The frustum's footprint is the triangle of the camera and the two outer columns' rays at
+  // the range (a column's range ends on the line camera + max_range (fwd + xu right)).
+  double x0 = pose.x, x1 = pose.x, y0 = pose.y, y1 = pose.y, reach = 0.0;
+  for (const int u : {0, W - 1}) {
+    const double r = spec.max_range * L.hn[static_cast<std::size_t>(u)];
+    const double x = pose.x + r * L.ex[static_cast<std::size_t>(u)], y = pose.y + r * L.ey[static_cast<std::size_t>(u)];
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+    reach = std::max(reach, r);
+  }
+  const Bounds bb = g_.bounds();
+  auto bucket = [&](double v, double lo, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - lo) / bucket_size_), 0.0, n - 1.0));
+  };
+  const int bx0 = bucket(x0, bb.min_x, bucket_w_), bx1 = bucket(x1, bb.min_x, bucket_w_);
+  const int by0 = bucket(y0, bb.min_y, bucket_h_), by1 = bucket(y1, bb.min_y, bucket_h_);
+  if (++solid_stamp_now_ == 0) {
+    std::fill(solid_stamp_.begin(), solid_stamp_.end(), 0);
+    solid_stamp_now_ = 1;
+  }
+  // each candidate's columns: the image span of its footprint's corners (every column when a
+  // corner is behind the camera's plane), a column of margin each side
+  col_spans_.clear();
+  for (int y = by0; y <= by1; ++y)
+    for (int x = bx0; x <= bx1; ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * bucket_w_ + x;
+      for (uint32_t i = bucket_begin_[k]; i < bucket_begin_[k + 1]; ++i) {
+        const uint32_t id = bucket_ids_[i];
+        if (solid_stamp_[id] == solid_stamp_now_) continue;
+        solid_stamp_[id] = solid_stamp_now_;
+        const DownSolid& d = down_solids_[id];
+        const double ex = std::fabs(d.c) * d.hx + std::fabs(d.s) * d.hy, ey = std::fabs(d.s) * d.hx + std::fabs(d.c) * d.hy;
+        if (d.cx + ex < x0 || d.cx - ex > x1 || d.cy + ey < y0 || d.cy - ey > y1) continue;
+        if (std::hypot(d.cx - pose.x, d.cy - pose.y) - std::hypot(d.hx, d.hy) > reach) continue;
+        double umin = kInf, umax = -kInf;
+        int behind = 0;
+        const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
+        for (const auto& c : lc) {
+          const double qx = d.cx + d.c * c[0] - d.s * c[1] - pose.x, qy = d.cy + d.s * c[0] + d.c * c[1] - pose.y;
+          const double f = fwd_x * qx + fwd_y * qy, l = right_x * qx + right_y * qy;
+          if (f <= 1e-9) {
+            ++behind;
+            continue;
+          }
+          const double u = ccx + fx * l / f;
+          umin = std::min(umin, u);
+          umax = std::max(umax, u);
+        }
+        if (behind == 4) continue;
+        int c0 = 0, c1 = W - 1;
+        if (behind == 0) {
+          if (umax < -1.0 || umin > W) continue;
+          c0 = static_cast<int>(std::floor(std::max(umin, 0.0))) - 1;
+          c1 = static_cast<int>(std::ceil(std::min(umax, W - 1.0))) + 1;
+          c0 = std::max(c0, 0);
+          c1 = std::min(c1, W - 1);
+        }
+        col_spans_.push_back({id, c0, c1});
+      }
+    }
+  // counting sort into per-column lists
+  col_begin_.assign(static_cast<std::size_t>(W) + 1, 0);
+  for (const ColumnSpan& c : col_spans_)
+    for (int u = c.c0; u <= c.c1; ++u) ++col_begin_[static_cast<std::size_t>(u) + 1];
+  for (int u = 0; u < W; ++u) col_begin_[static_cast<std::size_t>(u) + 1] += col_begin_[static_cast<std::size_t>(u)];
+  col_ids_.resize(col_begin_.back());
+  col_fill_.assign(col_begin_.begin(), col_begin_.end() - 1);
+  for (const ColumnSpan& c : col_spans_)
+    for (int u = c.c0; u <= c.c1; ++u) col_ids_[col_fill_[static_cast<std::size_t>(u)]++] = c.id;
+}
+
+void Renderer::collectIntervals(int column, double px, double py, double dx, double dy, double s_max, double cz,
+                                double m_top, double m_bottom) {
   intervals_.clear();
-  newRay();
   double block = kInf;  // s of an interval that hides every ray of the column
-  const double H = g_.wallHeight();
   auto blocksAll = [&](double s, double zlo, double zhi) {
     const double bottom = std::max(0.0, cz + m_bottom * s);
     return zlo <= bottom && zhi >= cz + m_top * s;
   };
-  walkCells(g_, px, py, dx, dy, 0.0, s_max, [&](int cx, int cy, double sa, double sb, int face) {
-    if (sa > block) return false;
-    if (g_.wallCell(cx, cy)) {
-      intervals_.push_back({sa, sb, 0.0, H, 0, face < 0 ? 0 : face, 0});
-      if (blocksAll(sa, 0.0, H)) block = std::min(block, sa);
-    }
-    for (const uint32_t* it = g_.cellBoxesBegin(cx, cy); it != g_.cellBoxesEnd(cx, cy); ++it) {
-      if (!firstVisit(*it)) continue;
-      const Box& b = g_.boxes()[*it];
-      double t0, t1;
-      int f;
-      if (!boxSlab2D(*it, px, py, dx, dy, &t0, &t1, &f) || t0 > s_max) continue;
-      t0 = std::max(t0, 0.0);
-      intervals_.push_back({t0, t1, b.zmin(), b.zmax(), 1, f, *it});
-      if (blocksAll(t0, b.zmin(), b.zmax())) block = std::min(block, t0);
-    }
-    return true;
+  for (uint32_t i = col_begin_[static_cast<std::size_t>(column)]; i < col_begin_[static_cast<std::size_t>(column) + 1]; ++i) {
+    const DownSolid& d = down_solids_[col_ids_[i]];
+    double t0, t1;
+    int f;
+    if (!solidSlab2D(d, px, py, dx, dy, &t0, &t1, &f) || t0 > s_max) continue;
+    t0 = std::max(t0, 0.0);
+    const bool map = d.box < 0;
+    intervals_.push_back({t0, t1, d.zlo, d.zhi, map ? 0 : 1, f, map ? 0u : static_cast<uint32_t>(d.box)});
+    if (blocksAll(t0, d.zlo, d.zhi)) block = std::min(block, t0);
+  }
+  // nearest first (ties by solid: the same order whatever the lists' order); nothing behind an
+  // interval that hides the whole column matters
+  std::sort(intervals_.begin(), intervals_.end(), [](const Interval& a, const Interval& b) {
+    return a.s_in != b.s_in ? a.s_in < b.s_in : a.kind != b.kind ? a.kind < b.kind : a.box < b.box;
   });
-  std::sort(intervals_.begin(), intervals_.end(), [](const Interval& a, const Interval& b) { return a.s_in < b.s_in; });
+  while (!intervals_.empty() && intervals_.back().s_in > block) intervals_.pop_back();
   // The entry point of an interval is the same for every row: its face's texture coordinate too.
   for (Interval& iv : intervals_) {
     const double x = px + dx * iv.s_in, y = py + dy * iv.s_in;
@@ -672,11 +772,12 @@ void Renderer::renderLevel(const CameraSpec& spec, const CameraPose& pose, Camer
   }
   // Pass 2, column by column: the solids in the column's vertical plane, nearest first; each
   // row takes the first one its ray hits before the floor (a row already taken is skipped).
+  gatherColumnSolids(pose, spec, L);
   for (int u = 0; u < W; ++u) {
     const double ex = L.ex[static_cast<std::size_t>(u)], ey = L.ey[static_cast<std::size_t>(u)];
     const double hn = L.hn[static_cast<std::size_t>(u)], inv_hn = L.inv_hn[static_cast<std::size_t>(u)];
     const double s_max = spec.max_range * hn;
-    collectIntervals(pose.x, pose.y, ex, ey, s_max, cz, -L.yv.front() / hn, -L.yv.back() / hn);
+    collectIntervals(u, pose.x, pose.y, ex, ey, s_max, cz, -L.yv.front() / hn, -L.yv.back() / hn);
     const uint32_t stamp = static_cast<uint32_t>(u) + 1u;
     int taken = 0;
     for (const Interval& iv : intervals_) {

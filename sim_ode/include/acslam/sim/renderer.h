@@ -85,8 +85,10 @@ class Renderer {
     double tex_u = 0;
     const TexTable* tex = nullptr;
   };
-  void collectIntervals(double px, double py, double dx, double dy, double s_max, double cz, double m_top,
-                        double m_bottom);
+  // The solids the ray of `column` crosses within s_max (from gatherColumnSolids' lists),
+  // nearest first, up to the first that hides the whole column.
+  void collectIntervals(int column, double px, double py, double dx, double dy, double s_max, double cz,
+                        double m_top, double m_bottom);
   void renderLevel(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
   void renderGeneric(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
   // Cameras above every solid (the UAV's): every solid is a cuboid (the boxes, and the map
@@ -101,6 +103,9 @@ class Renderer {
     int32_t box;      // box index, or -1 for map columns (the map's world-aligned textures)
   };
   void buildDownSolids();
+  // boxSlab2D for a solid (the same arithmetic for a box)
+  static bool solidSlab2D(const DownSolid& d, double px, double py, double dx, double dy, double* t0, double* t1,
+                          int* face);
   std::vector<DownSolid> down_solids_;
   // solids per 1 m bucket of the raster's bounds (a solid in every bucket its footprint's
   // bounding box overlaps)
@@ -146,6 +151,15 @@ class Renderer {
     std::vector<uint32_t> claim;
   };
   LevelScratch level_;
+  // Per frame of a level camera: the solids (down_solids_) whose footprint may meet each
+  // column's ray within the range, from their corners' image span.
+  struct ColumnSpan {
+    uint32_t id;
+    int c0, c1;
+  };
+  void gatherColumnSolids(const CameraPose& pose, const CameraSpec& spec, const LevelScratch& L);
+  std::vector<ColumnSpan> col_spans_;
+  std::vector<uint32_t> col_begin_, col_fill_, col_ids_;
 };
 
 }  // namespace sim
