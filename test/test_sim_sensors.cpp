@@ -100,6 +100,44 @@ TEST(Laser, RangesToWalls) {
   EXPECT_TRUE(std::isinf(at(0.0)));
 }
 
+// Renderer::scan lists each solid for the beams its angular span covers; every beam tested
+// against every solid gives the same ranges, for full and partial fields of view (spans that
+// wrap past the first beam, or past the field's ends) and heights below and above furniture.
+TEST(Laser, CulledScanEqualsEveryBeamAgainstEverySolid) {
+  const std::vector<std::string> paths = {
+      sourceDir() + "/worlds/house.yaml", sourceDir() + "/worlds/warehouse.yaml",
+      writeWorld("name: aws_house\nmap: " + houseMap() + "\nrobots: [{name: r, pose: [0.0, 0.0, 0.0]}]\n")};
+  for (const std::string& path : paths) {
+    const auto w = openWorld(path);
+    Renderer r(*w->geometry);
+    std::vector<Point2D> free;
+    const GridMap& gt = w->ground_truth;
+    for (int y = 0; y < gt.height(); y += 3)
+      for (int x = 0; x < gt.width(); x += 3)
+        if (gt.at(x, y) == 0) free.push_back(gt.cellCenter(x, y));
+    ASSERT_GT(free.size(), 1000u);
+    long beams = 0, returns = 0;
+    for (const auto& [n, fov] : std::vector<std::pair<int, double>>{{180, 360.0}, {97, 270.0}, {31, 90.0}, {1, 10.0}})
+      for (int k = 0; k < 25; ++k) {
+        LaserSpec spec;
+        spec.beams = n;
+        spec.fov_deg = fov;
+        const Point2D& q = free[(static_cast<std::size_t>(k) * 7919u + n) % free.size()];
+        const double z = k % 3 == 0 ? 0.6 : 0.15, yaw = -3.1 + 0.25 * k;
+        LaserScanData fast, ref;
+        r.scan(spec, q.x, q.y, z, yaw, &fast);
+        r.scanReference(spec, q.x, q.y, z, yaw, &ref);
+        ASSERT_EQ(fast.ranges.size(), ref.ranges.size());
+        for (std::size_t i = 0; i < ref.ranges.size(); ++i) {
+          EXPECT_EQ(fast.ranges[i], ref.ranges[i]) << path << " beams " << n << " fov " << fov << " pose " << k << " beam " << i;
+          ++beams;
+          returns += std::isfinite(ref.ranges[i]);
+        }
+      }
+    EXPECT_GT(returns, beams / 2) << path;  // most beams meet a solid within 6 m
+  }
+}
+
 TEST(Camera, OrbFindsManyKeypointsOnTexturedAndFewOnPlainWalls) {
   // bare_wall_room: robot_0 at (2.5, 2.0) faces the plain east wall (inner face x = 4.9); the
   // west wall behind it (inner face x = 0.1) is textured. Count the keypoints that lie on the

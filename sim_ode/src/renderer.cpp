@@ -934,7 +934,7 @@ void Renderer::renderGeneric(const CameraSpec& spec, const CameraPose& pose, Cam
   }
 }
 
-void Renderer::scan(const LaserSpec& spec, double x, double y, double z, double yaw, LaserScanData* out) {
+void Renderer::scanImpl(const LaserSpec& spec, double x, double y, double z, double yaw, bool cull, LaserScanData* out) {
   const double fov = spec.fov_deg * M_PI / 180.0;
   const bool full = spec.fov_deg >= 359.999;
   out->angle_min = full ? -M_PI : -0.5 * fov;
@@ -942,25 +942,95 @@ void Renderer::scan(const LaserSpec& spec, double x, double y, double z, double 
   out->range_min = spec.min_range;
   out->range_max = spec.max_range;
   out->ranges.assign(static_cast<std::size_t>(spec.beams), std::numeric_limits<float>::infinity());
-  const double Hw = g_.wallHeight();
-  for (int i = 0; i < spec.beams; ++i) {
-    const double a = yaw + out->angle_min + i * out->angle_increment;
+  const int n = spec.beams;
+  const double inc = out->angle_increment, a0 = yaw + out->angle_min, R = spec.max_range;
+  // The solids at the scan's height within the range (1 m buckets), each listed for the beams
+  // its corners' angular span covers (a beam of margin each side; every beam when the scanner
+  // is inside its footprint).
+  const Bounds bb = g_.bounds();
+  auto bucket = [&](double v, double lo, int nb) {
+    return static_cast<int>(std::clamp(std::floor((v - lo) / bucket_size_), 0.0, nb - 1.0));
+  };
+  // (the reference: every bucket, every solid at the height for every beam)
+  const int bx0 = cull ? bucket(x - R, bb.min_x, bucket_w_) : 0, bx1 = cull ? bucket(x + R, bb.min_x, bucket_w_) : bucket_w_ - 1;
+  const int by0 = cull ? bucket(y - R, bb.min_y, bucket_h_) : 0, by1 = cull ? bucket(y + R, bb.min_y, bucket_h_) : bucket_h_ - 1;
+  if (++solid_stamp_now_ == 0) {
+    std::fill(solid_stamp_.begin(), solid_stamp_.end(), 0);
+    solid_stamp_now_ = 1;
+  }
+  col_spans_.clear();
+  auto add = [&](uint32_t id, long lo, long hi) {  // beams lo..hi, wrapping for a full circle
+    if (hi - lo + 1 >= n) {
+      col_spans_.push_back({id, 0, n - 1});
+    } else if (full) {
+      const long l = ((lo % n) + n) % n, h = l + (hi - lo);
+      if (h < n) {
+        col_spans_.push_back({id, static_cast<int>(l), static_cast<int>(h)});
+      } else {
+        col_spans_.push_back({id, static_cast<int>(l), n - 1});
+        col_spans_.push_back({id, 0, static_cast<int>(h - n)});
+      }
+    } else {
+      for (const long shift : {0L, -1L, 1L}) {  // the span, and the same directions a turn away
+        const long span = inc > 0 ? std::lround(2 * M_PI / inc) : 0;
+        const long l = std::max(0L, lo + shift * span), h = std::min<long>(n - 1, hi + shift * span);
+        if (l <= h) col_spans_.push_back({id, static_cast<int>(l), static_cast<int>(h)});
+        if (inc <= 0) break;
+      }
+    }
+  };
+  for (int by = by0; by <= by1; ++by)
+    for (int bxi = bx0; bxi <= bx1; ++bxi) {
+      const std::size_t k = static_cast<std::size_t>(by) * bucket_w_ + bxi;
+      for (uint32_t i = bucket_begin_[k]; i < bucket_begin_[k + 1]; ++i) {
+        const uint32_t id = bucket_ids_[i];
+        if (solid_stamp_[id] == solid_stamp_now_) continue;
+        solid_stamp_[id] = solid_stamp_now_;
+        const DownSolid& d = down_solids_[id];
+        if (d.box < 0 ? z > d.zhi : (z < d.zlo || z > d.zhi)) continue;  // map columns: any height up to the top
+        const double rx = x - d.cx, ry = y - d.cy;
+        if (!cull) {
+          add(id, 0, n - 1);
+          continue;
+        }
+        if (std::hypot(rx, ry) - std::hypot(d.hx, d.hy) > R) continue;
+        const double lx = d.c * rx + d.s * ry, ly = -d.s * rx + d.c * ry;
+        if (n == 1 || !(inc > 0) || (std::fabs(lx) <= d.hx + 1e-9 && std::fabs(ly) <= d.hy + 1e-9)) {
+          add(id, 0, n - 1);
+          continue;
+        }
+        const double phi = std::atan2(-ry, -rx);  // towards the centre
+        double dmin = kInf, dmax = -kInf;
+        const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
+        for (const auto& c : lc) {
+          const double qx = d.cx + d.c * c[0] - d.s * c[1] - x, qy = d.cy + d.s * c[0] + d.c * c[1] - y;
+          const double delta = std::remainder(std::atan2(qy, qx) - phi, 2 * M_PI);
+          dmin = std::min(dmin, delta);
+          dmax = std::max(dmax, delta);
+        }
+        const double start = std::remainder(phi + dmin - a0, 2 * M_PI);  // relative to beam 0
+        const double lo = std::floor((start < 0 && full ? start + 2 * M_PI : start) / inc) - 1;
+        const double hi = lo + std::ceil((dmax - dmin) / inc) + 3;
+        add(id, static_cast<long>(lo), static_cast<long>(hi));
+      }
+    }
+  col_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (const ColumnSpan& c : col_spans_)
+    for (int b = c.c0; b <= c.c1; ++b) ++col_begin_[static_cast<std::size_t>(b) + 1];
+  for (int b = 0; b < n; ++b) col_begin_[static_cast<std::size_t>(b) + 1] += col_begin_[static_cast<std::size_t>(b)];
+  col_ids_.resize(col_begin_.back());
+  col_fill_.assign(col_begin_.begin(), col_begin_.end() - 1);
+  for (const ColumnSpan& c : col_spans_)
+    for (int b = c.c0; b <= c.c1; ++b) col_ids_[col_fill_[static_cast<std::size_t>(b)]++] = c.id;
+  for (int i = 0; i < n; ++i) {
+    const double a = a0 + i * inc;
     const double ex = std::cos(a), ey = std::sin(a);
     double best = kInf;
-    newRay();
-    walkCells(g_, x, y, ex, ey, 0.0, spec.max_range, [&](int cx, int cy, double sa, double sb, int) {
-      if (best <= sa) return false;
-      if (z <= Hw && g_.wallCell(cx, cy)) best = std::min(best, sa);
-      for (const uint32_t* it = g_.cellBoxesBegin(cx, cy); it != g_.cellBoxesEnd(cx, cy); ++it) {
-        if (!firstVisit(*it)) continue;
-        const Box& b = g_.boxes()[*it];
-        if (z < b.zmin() || z > b.zmax()) continue;
-        double t0, t1;
-        int f;
-        if (boxSlab2D(*it, x, y, ex, ey, &t0, &t1, &f)) best = std::min(best, std::max(t0, 0.0));
-      }
-      return best > sb;
-    });
+    for (uint32_t k = col_begin_[static_cast<std::size_t>(i)]; k < col_begin_[static_cast<std::size_t>(i) + 1]; ++k) {
+      double t0, t1;
+      int f;
+      if (solidSlab2D(down_solids_[col_ids_[k]], x, y, ex, ey, &t0, &t1, &f)) best = std::min(best, std::max(t0, 0.0));
+    }
     if (best >= spec.min_range && best <= spec.max_range) out->ranges[static_cast<std::size_t>(i)] = static_cast<float>(best);
   }
 }

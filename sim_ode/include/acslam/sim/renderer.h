@@ -56,7 +56,14 @@ class Renderer {
     renderGeneric(spec, pose, out);
   }
   // 2D scan at height z from (x, y), beams spread over fov centred on yaw.
-  void scan(const LaserSpec& spec, double x, double y, double z, double yaw, LaserScanData* out);
+  void scan(const LaserSpec& spec, double x, double y, double z, double yaw, LaserScanData* out) {
+    scanImpl(spec, x, y, z, yaw, true, out);
+  }
+  // The same scan with every beam tested against every solid at the height (slow; scan's
+  // culling is tested against it).
+  void scanReference(const LaserSpec& spec, double x, double y, double z, double yaw, LaserScanData* out) {
+    scanImpl(spec, x, y, z, yaw, false, out);
+  }
 
   // The texture value of a surface point (exposed for tests).
   static uint8_t texture(double u, double v, double density, uint32_t surface, uint8_t base);
@@ -90,6 +97,8 @@ class Renderer {
   void collectIntervals(int column, double px, double py, double dx, double dy, double s_max, double cz,
                         double m_top, double m_bottom);
   void renderLevel(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
+  // A scan from the solids listed per beam by their angular span (cull), or from every solid.
+  void scanImpl(const LaserSpec& spec, double x, double y, double z, double yaw, bool cull, LaserScanData* out);
   void renderGeneric(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
   // Cameras above every solid (the UAV's): every solid is a cuboid (the boxes, and the map
   // columns merged into rectangles), drawn face by face into a depth buffer over the floor,
