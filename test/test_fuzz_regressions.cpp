@@ -272,6 +272,15 @@ TEST(ExperimentSettings, InlierThresholdsReachTheirAgentsAndTheUavHeadingParses)
     EXPECT_EQ(acslam::experiment::slamParams(*r, gm, {}).tracker.guided_ratio, 0.8);
     EXPECT_EQ(acslam::experiment::slamParams(*r, gm, {}).tracker.guided_max_distance, 64);
   }
+  // the loop closures' information scale per agent type
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.loop_information_scale, d.loop_information_scale);
+  EXPECT_EQ(acslam::experiment::slamParams(u, d, {}).tracker.loop_information_scale, d.uav_loop_information_scale);
+  const acslam::experiment::Settings li = acslam::experiment::parseSettings(
+      YAML::Load("experiment:\n  loop_information_scale: 0.5\n  uav_loop_information_scale: 2\n"), "m.yaml");
+  EXPECT_EQ(acslam::experiment::slamParams(g, li, {}).tracker.loop_information_scale, 0.5);
+  EXPECT_EQ(acslam::experiment::slamParams(u, li, {}).tracker.loop_information_scale, 2.0);
+  EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  loop_information_scale: 0\n"), "m.yaml"); }),
+            "m.yaml: line 2: experiment.loop_information_scale = '0': out of range [0.001, 1000]");
   EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  guided_max_distance: 64.5\n"), "m.yaml"); }),
             "m.yaml: line 2: experiment.guided_max_distance = '64.5': out of range [1, 256] (an integer)");
   EXPECT_NE(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  min_inliers: 2\n"), "m.yaml"); })

@@ -658,7 +658,11 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   TrackerParams planar = level;
   planar.fixed_height = true;
   planar.camera_height = base_T_cam.translation().z();
-  Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without), lv(cameraOf(spec), level), fh(cameraOf(spec), planar);
+  // and one whose loop closures' information is scaled (TrackerParams::loop_information_scale)
+  TrackerParams scaled = with;
+  scaled.loop_information_scale = 0.25;
+  Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without), lv(cameraOf(spec), level), fh(cameraOf(spec), planar),
+      sc(cameraOf(spec), scaled);
   OrbExtractor orb;
   Eigen::Isometry3d truth_cam = Eigen::Isometry3d::Identity();
   Pose2D last_odom = sim.odometry(0);
@@ -669,6 +673,7 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
     const RgbdFrame rf = orb.extract(f.intensity, f.depth, cameraOf(spec), f.stamp);
     lc.track(rf, &odom_T_cam);
     nolc.track(rf, &odom_T_cam);
+    sc.track(rf, &odom_T_cam);
     // the level tracker fuses the odometry too (the fusion's 6-dof step is levelled again)
     const Matrix6d info = odometryIncrementInformation(last_odom, o, base_T_cam, AgentSlamParams::OdometryNoiseModel{});
     lv.track(rf, &odom_T_cam, &info);
@@ -683,6 +688,20 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   EXPECT_GE(lc.loopClosures(), 1);
   EXPECT_EQ(nolc.loopClosures(), 0);
   EXPECT_LT(e_lc, e_nolc) << "loop closure did not reduce the end-point error";
+  // up to the first loop closure the scaled tracker is the same: its first loop edge is the
+  // same estimate with a quarter of the information; its other edges keep theirs
+  auto firstLoop = [](const Tracker& t) {
+    for (const PoseGraphEdge& e : t.edges())
+      if (e.type == PoseGraphEdge::Type::LoopClosure) return e;
+    return PoseGraphEdge{};
+  };
+  ASSERT_GE(sc.loopClosures(), 1);
+  const PoseGraphEdge l1 = firstLoop(lc), s1 = firstLoop(sc);
+  EXPECT_EQ(s1.from, l1.from);
+  EXPECT_EQ(s1.to, l1.to);
+  EXPECT_TRUE(s1.from_T_to.isApprox(l1.from_T_to, 1e-12));
+  EXPECT_EQ(s1.information, 0.25 * l1.information);
+  EXPECT_EQ(sc.edges().front().information, lc.edges().front().information);
   const double e_lv = (lv.pose().translation() - truth_cam.translation()).norm();
   EXPECT_GE(lv.loopClosures(), 1);
   EXPECT_LT(e_lv, e_nolc) << "level tracking with loop closure";

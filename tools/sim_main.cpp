@@ -669,6 +669,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   int min_inliers = 0, reloc_min_inliers = 0;  // 0: the experiment's defaults (Settings)
   double gate = std::numeric_limits<double>::infinity();
   double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
+  double loop_info = 0, uav_loop_info = 0;                // 0: the experiment's (Settings::loop_information_scale)
   double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
   // < 0: the experiment's defaults (Settings::guided_radius, guided_ratio, guided_max_distance)
   double guided_radius = -1, guided_ratio = -1, guided_max_distance = -1;
@@ -701,6 +702,10 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       inlier_threshold = number(i, "m", "a distance in (0, 1] m (the tracker's default is 0.04)", [](double x) { return x > 0 && x <= 1; });
     else if (args[i] == "--uav-inlier-threshold")
       uav_inlier_threshold = number(i, "m", "a distance in (0, 1] m (the tracker's default is 0.04)", [](double x) { return x > 0 && x <= 1; });
+    else if (args[i] == "--loop-information-scale")
+      loop_info = number(i, "scale", "a scale in [0.001, 1000] (the default is 1; calibrated: 0.18)", [](double x) { return x >= 0.001 && x <= 1000; });
+    else if (args[i] == "--uav-loop-information-scale")
+      uav_loop_info = number(i, "scale", "a scale in [0.001, 1000] (the default is 1; calibrated: 0.72)", [](double x) { return x >= 0.001 && x <= 1000; });
     else if (args[i] == "--guided-radius")
       guided_radius = number(i, "px", "a radius in [1, 100] px (the default is 6)", [](double x) { return x >= 1 && x <= 100; });
     else if (args[i] == "--guided-ratio")
@@ -729,6 +734,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     std::unique_ptr<acslam::AgentSlam> lc, nolc;
     std::vector<double> err_lc, err_nolc;
     std::map<double, std::pair<double, double>> truth_at;  // frame stamp -> true (x, y) in the start frame
+    std::map<double, double> yaw_at;                        // frame stamp -> true yaw in the start frame
+    Eigen::Matrix3d base_R_cam = Eigen::Matrix3d::Identity();
     std::vector<std::string> rows;                          // trajectories.csv
     double nolc_s = 0;
   };
@@ -747,10 +754,13 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     if (guided_max_distance > 0) settings.guided_max_distance = static_cast<int>(guided_max_distance);
     if (inlier_threshold > 0) settings.inlier_threshold = inlier_threshold;
     if (uav_inlier_threshold > 0) settings.uav_inlier_threshold = uav_inlier_threshold;
+    if (loop_info > 0) settings.loop_information_scale = loop_info;
+    if (uav_loop_info > 0) settings.uav_loop_information_scale = uav_loop_info;
     settings.inlier_sigma_px = inlier_sigma_px;
     acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
     p.tracker.odom_fusion_gate = gate;
     const Eigen::Isometry3d base_T_cam = acslam::sim::baseToCamera(r);
+    agents[i].base_R_cam = base_T_cam.linear();
     agents[i].lc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
     p.tracker.loop_closure = false;
     agents[i].nolc = std::make_unique<acslam::AgentSlam>(acslam::sim::pinholeCamera(r.camera), base_T_cam, p);
@@ -771,6 +781,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     a.err_lc.push_back(std::hypot(e_lc.x - truth.translation().x(), e_lc.y - truth.translation().y()));
     a.err_nolc.push_back(std::hypot(e_no.x - truth.translation().x(), e_no.y - truth.translation().y()));
     a.truth_at[f.stamp] = {truth.translation().x(), truth.translation().y()};
+    a.yaw_at[f.stamp] = std::atan2(truth.linear()(1, 0), truth.linear()(0, 0));
     char row[400];
     std::snprintf(row, sizeof row, "%s,%.2f,%s,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", r.name.c_str(),
                   f.stamp, acslam::csvName(a.lc->tracker().state()), e_lc.x, e_lc.y, e_lc.yaw, acslam::csvName(a.nolc->tracker().state()),
@@ -887,6 +898,44 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
               << std::setprecision(3) << "; per frame: tracking " << 1000 * tm.tracking_s / std::max(1L, tm.frames)
               << " ms, mapping " << 1000 * tm.mapping_s / std::max(1L, tm.frames) << " ms (" << tm.rebuilds
               << " rebuilds, " << tm.rebuild_s << " s), projection " << 1000 * tm.projection_s / std::max(1L, tm.projections) << " ms per update\n";
+    // Edge calibration: per edge type, each edge's yaw error against the true relative pose of
+    // its keyframes, and the yaw standard deviation its information claims (the marginal of the
+    // rotation about the world's vertical, in the camera frame); calibrated informations give a
+    // mean squared normalised error of 1.
+    {
+      const auto& kfs = a.lc->tracker().keyframes();
+      const Eigen::Vector3d up = a.base_R_cam.transpose() * Eigen::Vector3d::UnitZ();
+      struct Acc {
+        long n = 0;
+        double e2 = 0, s2 = 0, z2 = 0;
+      } acc[3];
+      for (const acslam::PoseGraphEdge& e : a.lc->tracker().edges()) {
+        const auto ia = a.yaw_at.find(kfs[static_cast<std::size_t>(e.from)].stamp);
+        const auto ib = a.yaw_at.find(kfs[static_cast<std::size_t>(e.to)].stamp);
+        if (ia == a.yaw_at.end() || ib == a.yaw_at.end()) continue;
+        const Eigen::Matrix3d R_true =
+            a.base_R_cam.transpose() * Eigen::AngleAxisd(ib->second - ia->second, Eigen::Vector3d::UnitZ()).toRotationMatrix() * a.base_R_cam;
+        const Eigen::Matrix3d M = a.base_R_cam * (R_true.transpose() * e.from_T_to.linear()) * a.base_R_cam.transpose();
+        const double err = std::atan2(M(1, 0), M(0, 0));
+        const Eigen::Matrix3d cov = e.information.inverse().bottomRightCorner<3, 3>();
+        const double var = up.dot(cov * up);
+        if (!(var > 0) || !std::isfinite(var)) continue;
+        Acc& c = acc[e.type == acslam::PoseGraphEdge::Type::LoopClosure ? 1 : e.type == acslam::PoseGraphEdge::Type::Odometry ? 2 : 0];
+        ++c.n;
+        c.e2 += err * err;
+        c.s2 += var;
+        c.z2 += err * err / var;
+      }
+      std::cout << "    edge yaw vs truth (RMS error, RMS claimed sigma, mean squared normalised error):";
+      const char* names[3] = {"tracking", "loop closure", "odometry"};
+      for (int k = 0; k < 3; ++k) {
+        if (!acc[k].n) continue;
+        std::cout << " " << names[k] << " " << acc[k].n << " edges " << std::setprecision(3)
+                  << std::sqrt(acc[k].e2 / acc[k].n) * 180 / M_PI << " deg, " << std::sqrt(acc[k].s2 / acc[k].n) * 180 / M_PI
+                  << " deg, " << acc[k].z2 / acc[k].n << (k < 2 ? ";" : "");
+      }
+      std::cout << "\n";
+    }
     const std::string sep = i ? ", " : "";
     ate += sep + std::to_string(r_lc);
     ate_no += sep + std::to_string(r_no);

@@ -217,6 +217,7 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const si
   p.tracker.guided_ratio = st.guided_ratio;
   p.tracker.guided_max_distance = st.guided_max_distance;
   p.tracker.ransac.inlier_threshold = r.type == AgentType::Uav ? st.uav_inlier_threshold : st.inlier_threshold;
+  p.tracker.loop_information_scale = r.type == AgentType::Uav ? st.uav_loop_information_scale : st.loop_information_scale;
   if (st.inlier_sigma_px > 0) {
     p.tracker.ransac.depth_noise = r.camera.depth_noise;
     p.tracker.ransac.pixel_sigma = st.inlier_sigma_px / sim::pinholeCamera(r.camera).fx;

@@ -128,6 +128,8 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"guided_max_distance", {&guided_max, 1, 256, true}},
                {"inlier_threshold", {&s.inlier_threshold, 0.005, 1, false}},
                {"uav_inlier_threshold", {&s.uav_inlier_threshold, 0.005, 1, false}},
+               {"loop_information_scale", {&s.loop_information_scale, 0.001, 1000, false}},
+               {"uav_loop_information_scale", {&s.uav_loop_information_scale, 0.001, 1000, false}},
                {"inlier_sigma_px", {&s.inlier_sigma_px, 0, 20, false}},
                {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
                {"uav_speed", {&s.uav_speed, 0.05, 10, false}},

@@ -123,7 +123,9 @@ std::string surveySettingsKey(const Settings& s) {
     << exact(s.map_rebuild_interval) << "\nodom_fusion " << s.odom_fusion << "\nlevel_motion " << s.level_motion << "\nmin_inliers " << s.min_inliers
     << "\nreloc_min_inliers " << s.reloc_min_inliers << "\nguided_radius " << exact(s.guided_radius) << "\nguided_ratio "
     << exact(s.guided_ratio) << "\nguided_max_distance " << s.guided_max_distance << "\ninlier_threshold "
-    << exact(s.inlier_threshold) << "\nuav_inlier_threshold " << exact(s.uav_inlier_threshold) << "\ninlier_sigma_px "
+    << exact(s.inlier_threshold) << "\nuav_inlier_threshold " << exact(s.uav_inlier_threshold)
+    << "\nloop_information_scale " << exact(s.loop_information_scale) << "\nuav_loop_information_scale "
+    << exact(s.uav_loop_information_scale) << "\ninlier_sigma_px "
     << exact(s.inlier_sigma_px) << "\nlawnmower_spacing " << exact(s.lawnmower_spacing) << "\nuav_speed "
     << exact(s.uav_speed) << "\nuav_hold_heading " << s.uav_hold_heading << "\nuav_offline " << s.uav_offline << "\n";
   return o.str();

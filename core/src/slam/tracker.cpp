@@ -122,7 +122,7 @@ bool Tracker::closeLoop() {
     edge.to = cur.id;
     edge.type = PoseGraphEdge::Type::LoopClosure;
     edge.from_T_to = old.world_T_camera.inverse() * e.T;
-    edge.information = e.information;
+    edge.information = params_.loop_information_scale * e.information;
     edges_.push_back(edge);
     graph_.addEdge({edge.from, edge.to, edge.from_T_to, edge.information, true});
     graph_.optimize(20);

@@ -64,6 +64,13 @@ struct TrackerParams {
   double loop_max_angle_deg = 60.0;
   int loop_min_inliers = 20;
   int loop_candidates = 3;
+  // A loop-closure edge's information is its RANSAC information times this. Against the truth
+  // (`bench slam` prints each edge type's mean squared normalised yaw error), loop closures
+  // between keyframes up to 3 m and 60 deg apart err more than their inliers' residuals say,
+  // and more so relative to the tracking edges (whose information comes the same way) on the
+  // ground robots than on the UAV (experiment.loop_information_scale, uav_loop_information_scale;
+  // see the README's Edge calibration).
+  double loop_information_scale = 1.0;
   // Keyframes between two loop-closure attempts after a closure: on a revisit every new
   // keyframe would close a loop with the same place; one closure per pass is enough and each
   // costs a graph optimisation.

@@ -42,6 +42,11 @@ struct Settings {
   // RANSAC inlier threshold of the tracker (RansacParams::inlier_threshold, m) for the ground
   // robots and for the UAVs, whose points lie 2.5 - 5 m below the camera
   double inlier_threshold = 0.04, uav_inlier_threshold = 0.04;
+  // loop-closure edges' information scale (TrackerParams::loop_information_scale) for the
+  // ground robots and for the UAVs. 1: the RANSAC's information. The calibrated values of
+  // `bench slam`'s edge calibration line (0.18 and 0.72, see the README) lower its ATE but were
+  // not made the default: in the campaign the ground coverage fell (warehouse -10 points, p = 0.08)
+  double loop_information_scale = 1.0, uav_loop_information_scale = 1.0;
   // > 0: depth-scaled inlier thresholds from the camera's depth noise and a keypoint sigma of
   // this many px (RansacParams::depth_noise, pixel_sigma); 0: the fixed thresholds above only
   double inlier_sigma_px = 0.0;
