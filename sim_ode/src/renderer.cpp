@@ -198,11 +198,11 @@ Renderer::Renderer(const WorldGeometry& geometry) : g_(geometry), box_stamp_(geo
     box_tex_.push_back(makeTable(-hx, hx, -hy, hy, bx.texture, sid + 2u, 170));               // top
     box_tex_.push_back(makeTable(-hx, hx, -hy, hy, bx.texture, sid + 3u, 90));                // bottom
   }
-  buildDownSolids();
+  buildSolids();
 }
 
-void Renderer::buildDownSolids() {
-  down_solids_.clear();
+void Renderer::buildSolids() {
+  solids_.clear();
   // The map columns as rectangles: a run of wall cells along a row, extended over the next rows
   // while the whole run is wall (and not yet taken).
   const int W = g_.width(), H = g_.height();
@@ -224,20 +224,21 @@ void Renderer::buildDownSolids() {
       }
       for (int yy = y; yy <= y1; ++yy)
         std::fill(taken.begin() + static_cast<std::ptrdiff_t>(yy) * W + x, taken.begin() + static_cast<std::ptrdiff_t>(yy) * W + x1 + 1, 1);
-      down_solids_.push_back({ox + 0.5 * (x + x1 + 1) * res, oy + 0.5 * (y + y1 + 1) * res, 0.5 * (x1 + 1 - x) * res,
+      solids_.push_back({ox + 0.5 * (x + x1 + 1) * res, oy + 0.5 * (y + y1 + 1) * res, 0.5 * (x1 + 1 - x) * res,
                               0.5 * (y1 + 1 - y) * res, 1.0, 0.0, 0.0, g_.wallHeight(), -1});
     }
+  first_box_solid_ = solids_.size();
   for (std::size_t k = 0; k < g_.boxes().size(); ++k) {
     const Box& b = g_.boxes()[k];
     const uint32_t id = static_cast<uint32_t>(k);
-    down_solids_.push_back({b.center[0], b.center[1], 0.5 * b.size[0], 0.5 * b.size[1], g_.boxCos(id), g_.boxSin(id),
+    solids_.push_back({b.center[0], b.center[1], 0.5 * b.size[0], 0.5 * b.size[1], g_.boxCos(id), g_.boxSin(id),
                             b.zmin(), b.zmax(), static_cast<int32_t>(k)});
   }
   // buckets of bucket_size_ over the raster's bounds
   const Bounds bb = g_.bounds();
   bucket_w_ = std::max(1, static_cast<int>(std::ceil((bb.max_x - bb.min_x) / bucket_size_)));
   bucket_h_ = std::max(1, static_cast<int>(std::ceil((bb.max_y - bb.min_y) / bucket_size_)));
-  auto range = [&](const DownSolid& d, int* x0, int* x1, int* y0, int* y1) {
+  auto range = [&](const Solid& d, int* x0, int* x1, int* y0, int* y1) {
     const double ex = std::fabs(d.c) * d.hx + std::fabs(d.s) * d.hy, ey = std::fabs(d.s) * d.hx + std::fabs(d.c) * d.hy;
     *x0 = std::clamp(static_cast<int>(std::floor((d.cx - ex - bb.min_x) / bucket_size_)), 0, bucket_w_ - 1);
     *x1 = std::clamp(static_cast<int>(std::floor((d.cx + ex - bb.min_x) / bucket_size_)), 0, bucket_w_ - 1);
@@ -245,7 +246,7 @@ void Renderer::buildDownSolids() {
     *y1 = std::clamp(static_cast<int>(std::floor((d.cy + ey - bb.min_y) / bucket_size_)), 0, bucket_h_ - 1);
   };
   bucket_begin_.assign(static_cast<std::size_t>(bucket_w_) * bucket_h_ + 1, 0);
-  for (const DownSolid& d : down_solids_) {
+  for (const Solid& d : solids_) {
     int x0, x1, y0, y1;
     range(d, &x0, &x1, &y0, &y1);
     for (int y = y0; y <= y1; ++y)
@@ -254,13 +255,13 @@ void Renderer::buildDownSolids() {
   for (std::size_t k = 1; k < bucket_begin_.size(); ++k) bucket_begin_[k] += bucket_begin_[k - 1];
   bucket_ids_.assign(bucket_begin_.back(), 0);
   std::vector<uint32_t> fill(bucket_begin_.begin(), bucket_begin_.end() - 1);
-  for (std::size_t k = 0; k < down_solids_.size(); ++k) {
+  for (std::size_t k = 0; k < solids_.size(); ++k) {
     int x0, x1, y0, y1;
-    range(down_solids_[k], &x0, &x1, &y0, &y1);
+    range(solids_[k], &x0, &x1, &y0, &y1);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) bucket_ids_[fill[static_cast<std::size_t>(y) * bucket_w_ + x]++] = static_cast<uint32_t>(k);
   }
-  solid_stamp_.assign(down_solids_.size(), 0);
+  solid_stamp_.assign(solids_.size(), 0);
   solid_stamp_now_ = 0;
 }
 
@@ -268,35 +269,10 @@ inline uint8_t Renderer::floorShade(double x, double y) const { return floor_tex
 
 bool Renderer::boxSlab2D(uint32_t id, double px, double py, double dx, double dy, double* t0, double* t1,
                          int* face) const {
-  const Box& b = g_.boxes()[id];
-  const double c = g_.boxCos(id), s = g_.boxSin(id);
-  const double rx = px - b.center[0], ry = py - b.center[1];
-  const double p[2] = {c * rx + s * ry, -s * rx + c * ry};
-  const double d[2] = {c * dx + s * dy, -s * dx + c * dy};
-  const double h[2] = {0.5 * b.size[0], 0.5 * b.size[1]};
-  double lo = -kInf, hi = kInf;
-  int f = 0;
-  for (int k = 0; k < 2; ++k) {
-    if (std::fabs(d[k]) < 1e-12) {
-      if (std::fabs(p[k]) > h[k]) return false;
-      continue;
-    }
-    double ta = (-h[k] - p[k]) / d[k], tb = (h[k] - p[k]) / d[k];
-    if (ta > tb) std::swap(ta, tb);
-    if (ta > lo) {
-      lo = ta;
-      f = k;
-    }
-    hi = std::min(hi, tb);
-  }
-  if (lo > hi || hi < 0) return false;
-  *t0 = lo;
-  *t1 = hi;
-  *face = f;
-  return true;
+  return solidSlab2D(solids_[first_box_solid_ + id], px, py, dx, dy, t0, t1, face);
 }
 
-bool Renderer::solidSlab2D(const DownSolid& d, double px, double py, double dx, double dy, double* t0, double* t1,
+bool Renderer::solidSlab2D(const Solid& d, double px, double py, double dx, double dy, double* t0, double* t1,
                            int* face) {
   const double rx = px - d.cx, ry = py - d.cy;
   const double p[2] = {d.c * rx + d.s * ry, -d.s * rx + d.c * ry};
@@ -340,56 +316,36 @@ void Renderer::gatherColumnSolids(const CameraPose& pose, const CameraSpec& spec
     y1 = std::max(y1, y);
     reach = std::max(reach, r);
   }
-  const Bounds bb = g_.bounds();
-  auto bucket = [&](double v, double lo, int n) {
-    return static_cast<int>(std::clamp(std::floor((v - lo) / bucket_size_), 0.0, n - 1.0));
-  };
-  const int bx0 = bucket(x0, bb.min_x, bucket_w_), bx1 = bucket(x1, bb.min_x, bucket_w_);
-  const int by0 = bucket(y0, bb.min_y, bucket_h_), by1 = bucket(y1, bb.min_y, bucket_h_);
-  if (++solid_stamp_now_ == 0) {
-    std::fill(solid_stamp_.begin(), solid_stamp_.end(), 0);
-    solid_stamp_now_ = 1;
-  }
   // each candidate's columns: the image span of its footprint's corners (every column when a
   // corner is behind the camera's plane), a column of margin each side
   col_spans_.clear();
-  for (int y = by0; y <= by1; ++y)
-    for (int x = bx0; x <= bx1; ++x) {
-      const std::size_t k = static_cast<std::size_t>(y) * bucket_w_ + x;
-      for (uint32_t i = bucket_begin_[k]; i < bucket_begin_[k + 1]; ++i) {
-        const uint32_t id = bucket_ids_[i];
-        if (solid_stamp_[id] == solid_stamp_now_) continue;
-        solid_stamp_[id] = solid_stamp_now_;
-        const DownSolid& d = down_solids_[id];
-        const double ex = std::fabs(d.c) * d.hx + std::fabs(d.s) * d.hy, ey = std::fabs(d.s) * d.hx + std::fabs(d.c) * d.hy;
-        if (d.cx + ex < x0 || d.cx - ex > x1 || d.cy + ey < y0 || d.cy - ey > y1) continue;
-        if (std::hypot(d.cx - pose.x, d.cy - pose.y) - std::hypot(d.hx, d.hy) > reach) continue;
-        double umin = kInf, umax = -kInf;
-        int behind = 0;
-        const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
-        for (const auto& c : lc) {
-          const double qx = d.cx + d.c * c[0] - d.s * c[1] - pose.x, qy = d.cy + d.s * c[0] + d.c * c[1] - pose.y;
-          const double f = fwd_x * qx + fwd_y * qy, l = right_x * qx + right_y * qy;
-          if (f <= 1e-9) {
-            ++behind;
-            continue;
-          }
-          const double u = ccx + fx * l / f;
-          umin = std::min(umin, u);
-          umax = std::max(umax, u);
-        }
-        if (behind == 4) continue;
-        int c0 = 0, c1 = W - 1;
-        if (behind == 0) {
-          if (umax < -1.0 || umin > W) continue;
-          c0 = static_cast<int>(std::floor(std::max(umin, 0.0))) - 1;
-          c1 = static_cast<int>(std::ceil(std::min(umax, W - 1.0))) + 1;
-          c0 = std::max(c0, 0);
-          c1 = std::min(c1, W - 1);
-        }
-        col_spans_.push_back({id, c0, c1});
+  forSolidsMeeting(x0, y0, x1, y1, [&](uint32_t id, const Solid& d) {
+    if (std::hypot(d.cx - pose.x, d.cy - pose.y) - std::hypot(d.hx, d.hy) > reach) return;
+    double umin = kInf, umax = -kInf;
+    int behind = 0;
+    const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
+    for (const auto& c : lc) {
+      const double qx = d.cx + d.c * c[0] - d.s * c[1] - pose.x, qy = d.cy + d.s * c[0] + d.c * c[1] - pose.y;
+      const double f = fwd_x * qx + fwd_y * qy, l = right_x * qx + right_y * qy;
+      if (f <= 1e-9) {
+        ++behind;
+        continue;
       }
+      const double u = ccx + fx * l / f;
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
     }
+    if (behind == 4) return;
+    int c0 = 0, c1 = W - 1;
+    if (behind == 0) {
+      if (umax < -1.0 || umin > W) return;
+      c0 = static_cast<int>(std::floor(std::max(umin, 0.0))) - 1;
+      c1 = static_cast<int>(std::ceil(std::min(umax, W - 1.0))) + 1;
+      c0 = std::max(c0, 0);
+      c1 = std::min(c1, W - 1);
+    }
+    col_spans_.push_back({id, c0, c1});
+  });
   // counting sort into per-column lists
   col_begin_.assign(static_cast<std::size_t>(W) + 1, 0);
   for (const ColumnSpan& c : col_spans_)
@@ -410,7 +366,7 @@ void Renderer::collectIntervals(int column, double px, double py, double dx, dou
     return zlo <= bottom && zhi >= cz + m_top * s;
   };
   for (uint32_t i = col_begin_[static_cast<std::size_t>(column)]; i < col_begin_[static_cast<std::size_t>(column) + 1]; ++i) {
-    const DownSolid& d = down_solids_[col_ids_[i]];
+    const Solid& d = solids_[col_ids_[i]];
     double t0, t1;
     int f;
     if (!solidSlab2D(d, px, py, dx, dy, &t0, &t1, &f) || t0 > s_max) continue;
@@ -457,6 +413,33 @@ inline uint8_t Renderer::shadeHorizontal(int kind, uint32_t box, double x, doubl
   const double c = g_.boxCos(box), s = g_.boxSin(box);
   const double rx = x - b.center[0], ry = y - b.center[1];
   return boxTable(box, top ? 2 : 3).at(c * rx + s * ry, -s * rx + c * ry);
+}
+
+template <class F>
+void Renderer::forSolidsMeeting(double x0, double y0, double x1, double y1, F&& f) {
+  const Bounds bb = g_.bounds();
+  auto bucket = [&](double v, double lo, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - lo) / bucket_size_), 0.0, n - 1.0));
+  };
+  const int bx0 = bucket(x0, bb.min_x, bucket_w_), bx1 = bucket(x1, bb.min_x, bucket_w_);
+  const int by0 = bucket(y0, bb.min_y, bucket_h_), by1 = bucket(y1, bb.min_y, bucket_h_);
+  if (++solid_stamp_now_ == 0) {
+    std::fill(solid_stamp_.begin(), solid_stamp_.end(), 0);
+    solid_stamp_now_ = 1;
+  }
+  for (int y = by0; y <= by1; ++y)
+    for (int x = bx0; x <= bx1; ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * bucket_w_ + x;
+      for (uint32_t i = bucket_begin_[k]; i < bucket_begin_[k + 1]; ++i) {
+        const uint32_t id = bucket_ids_[i];
+        if (solid_stamp_[id] == solid_stamp_now_) continue;
+        solid_stamp_[id] = solid_stamp_now_;
+        const Solid& d = solids_[id];
+        const double ex = std::fabs(d.c) * d.hx + std::fabs(d.s) * d.hy, ey = std::fabs(d.s) * d.hx + std::fabs(d.c) * d.hy;
+        if (d.cx + ex < x0 || d.cx - ex > x1 || d.cy + ey < y0 || d.cy - ey > y1) continue;
+        f(id, d);
+      }
+    }
 }
 
 void Renderer::render(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out) {
@@ -575,30 +558,8 @@ bool Renderer::renderAbove(const CameraSpec& spec, const CameraPose& pose, Camer
       fy0 = std::min(fy0, pose.y + t * d.y());
       fy1 = std::max(fy1, pose.y + t * d.y());
     }
-  const Bounds bb = g_.bounds();
-  auto bucket = [&](double x, double lo, int n) {
-    return static_cast<int>(std::clamp(std::floor((x - lo) / bucket_size_), 0.0, n - 1.0));
-  };
-  const int bx0 = bucket(fx0, bb.min_x, bucket_w_), bx1 = bucket(fx1, bb.min_x, bucket_w_);
-  const int by0 = bucket(fy0, bb.min_y, bucket_h_), by1 = bucket(fy1, bb.min_y, bucket_h_);
-  if (++solid_stamp_now_ == 0) {
-    std::fill(solid_stamp_.begin(), solid_stamp_.end(), 0);
-    solid_stamp_now_ = 1;
-  }
   down_candidates_.clear();
-  for (int y = by0; y <= by1; ++y)
-    for (int x = bx0; x <= bx1; ++x) {
-      const std::size_t k = static_cast<std::size_t>(y) * bucket_w_ + x;
-      for (uint32_t i = bucket_begin_[k]; i < bucket_begin_[k + 1]; ++i) {
-        const uint32_t id = bucket_ids_[i];
-        if (solid_stamp_[id] == solid_stamp_now_) continue;
-        solid_stamp_[id] = solid_stamp_now_;
-        const DownSolid& d = down_solids_[id];
-        const double ex = std::fabs(d.c) * d.hx + std::fabs(d.s) * d.hy, ey = std::fabs(d.s) * d.hx + std::fabs(d.c) * d.hy;
-        if (d.cx + ex < fx0 || d.cx - ex > fx1 || d.cy + ey < fy0 || d.cy - ey > fy1) continue;
-        down_candidates_.push_back(id);
-      }
-    }
+  forSolidsMeeting(fx0, fy0, fx1, fy1, [&](uint32_t id, const Solid&) { down_candidates_.push_back(id); });
   // Faces in camera coordinates, clipped to depth >= kNear and projected.
   constexpr double kNear = 1e-4;
   auto draw = [&](const Eigen::Vector3d* world, int n, auto&& span) {
@@ -627,7 +588,7 @@ bool Renderer::renderAbove(const CameraSpec& spec, const CameraPose& pose, Camer
     rasterizeConvex(img, m, W, H, span);
   };
   for (const uint32_t id : down_candidates_) {
-    const DownSolid& d = down_solids_[id];
+    const Solid& d = solids_[id];
     const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
     Eigen::Vector3d top[4], bottom[4];
     for (int k = 0; k < 4; ++k) {
@@ -947,17 +908,6 @@ void Renderer::scanImpl(const LaserSpec& spec, double x, double y, double z, dou
   // The solids at the scan's height within the range (1 m buckets), each listed for the beams
   // its corners' angular span covers (a beam of margin each side; every beam when the scanner
   // is inside its footprint).
-  const Bounds bb = g_.bounds();
-  auto bucket = [&](double v, double lo, int nb) {
-    return static_cast<int>(std::clamp(std::floor((v - lo) / bucket_size_), 0.0, nb - 1.0));
-  };
-  // (the reference: every bucket, every solid at the height for every beam)
-  const int bx0 = cull ? bucket(x - R, bb.min_x, bucket_w_) : 0, bx1 = cull ? bucket(x + R, bb.min_x, bucket_w_) : bucket_w_ - 1;
-  const int by0 = cull ? bucket(y - R, bb.min_y, bucket_h_) : 0, by1 = cull ? bucket(y + R, bb.min_y, bucket_h_) : bucket_h_ - 1;
-  if (++solid_stamp_now_ == 0) {
-    std::fill(solid_stamp_.begin(), solid_stamp_.end(), 0);
-    solid_stamp_now_ = 1;
-  }
   col_spans_.clear();
   auto add = [&](uint32_t id, long lo, long hi) {  // beams lo..hi, wrapping for a full circle
     if (hi - lo + 1 >= n) {
@@ -979,41 +929,35 @@ void Renderer::scanImpl(const LaserSpec& spec, double x, double y, double z, dou
       }
     }
   };
-  for (int by = by0; by <= by1; ++by)
-    for (int bxi = bx0; bxi <= bx1; ++bxi) {
-      const std::size_t k = static_cast<std::size_t>(by) * bucket_w_ + bxi;
-      for (uint32_t i = bucket_begin_[k]; i < bucket_begin_[k + 1]; ++i) {
-        const uint32_t id = bucket_ids_[i];
-        if (solid_stamp_[id] == solid_stamp_now_) continue;
-        solid_stamp_[id] = solid_stamp_now_;
-        const DownSolid& d = down_solids_[id];
-        if (d.box < 0 ? z > d.zhi : (z < d.zlo || z > d.zhi)) continue;  // map columns: any height up to the top
-        const double rx = x - d.cx, ry = y - d.cy;
-        if (!cull) {
-          add(id, 0, n - 1);
-          continue;
-        }
-        if (std::hypot(rx, ry) - std::hypot(d.hx, d.hy) > R) continue;
-        const double lx = d.c * rx + d.s * ry, ly = -d.s * rx + d.c * ry;
-        if (n == 1 || !(inc > 0) || (std::fabs(lx) <= d.hx + 1e-9 && std::fabs(ly) <= d.hy + 1e-9)) {
-          add(id, 0, n - 1);
-          continue;
-        }
-        const double phi = std::atan2(-ry, -rx);  // towards the centre
-        double dmin = kInf, dmax = -kInf;
-        const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
-        for (const auto& c : lc) {
-          const double qx = d.cx + d.c * c[0] - d.s * c[1] - x, qy = d.cy + d.s * c[0] + d.c * c[1] - y;
-          const double delta = std::remainder(std::atan2(qy, qx) - phi, 2 * M_PI);
-          dmin = std::min(dmin, delta);
-          dmax = std::max(dmax, delta);
-        }
-        const double start = std::remainder(phi + dmin - a0, 2 * M_PI);  // relative to beam 0
-        const double lo = std::floor((start < 0 && full ? start + 2 * M_PI : start) / inc) - 1;
-        const double hi = lo + std::ceil((dmax - dmin) / inc) + 3;
-        add(id, static_cast<long>(lo), static_cast<long>(hi));
-      }
+  // (the reference: every solid at the height for every beam)
+  const double reach = cull ? R : kInf;
+  forSolidsMeeting(x - reach, y - reach, x + reach, y + reach, [&](uint32_t id, const Solid& d) {
+    if (d.box < 0 ? z > d.zhi : (z < d.zlo || z > d.zhi)) return;  // map columns: any height up to the top
+    const double rx = x - d.cx, ry = y - d.cy;
+    if (!cull) {
+      add(id, 0, n - 1);
+      return;
     }
+    if (std::hypot(rx, ry) - std::hypot(d.hx, d.hy) > R) return;
+    const double lx = d.c * rx + d.s * ry, ly = -d.s * rx + d.c * ry;
+    if (n == 1 || !(inc > 0) || (std::fabs(lx) <= d.hx + 1e-9 && std::fabs(ly) <= d.hy + 1e-9)) {
+      add(id, 0, n - 1);
+      return;
+    }
+    const double phi = std::atan2(-ry, -rx);  // towards the centre
+    double dmin = kInf, dmax = -kInf;
+    const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
+    for (const auto& c : lc) {
+      const double qx = d.cx + d.c * c[0] - d.s * c[1] - x, qy = d.cy + d.s * c[0] + d.c * c[1] - y;
+      const double delta = std::remainder(std::atan2(qy, qx) - phi, 2 * M_PI);
+      dmin = std::min(dmin, delta);
+      dmax = std::max(dmax, delta);
+    }
+    const double start = std::remainder(phi + dmin - a0, 2 * M_PI);  // relative to beam 0
+    const double lo = std::floor((start < 0 && full ? start + 2 * M_PI : start) / inc) - 1;
+    const double hi = lo + std::ceil((dmax - dmin) / inc) + 3;
+    add(id, static_cast<long>(lo), static_cast<long>(hi));
+  });
   col_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (const ColumnSpan& c : col_spans_)
     for (int b = c.c0; b <= c.c1; ++b) ++col_begin_[static_cast<std::size_t>(b) + 1];
@@ -1029,7 +973,7 @@ void Renderer::scanImpl(const LaserSpec& spec, double x, double y, double z, dou
     for (uint32_t k = col_begin_[static_cast<std::size_t>(i)]; k < col_begin_[static_cast<std::size_t>(i) + 1]; ++k) {
       double t0, t1;
       int f;
-      if (solidSlab2D(down_solids_[col_ids_[k]], x, y, ex, ey, &t0, &t1, &f)) best = std::min(best, std::max(t0, 0.0));
+      if (solidSlab2D(solids_[col_ids_[k]], x, y, ex, ey, &t0, &t1, &f)) best = std::min(best, std::max(t0, 0.0));
     }
     if (best >= spec.min_range && best <= spec.max_range) out->ranges[static_cast<std::size_t>(i)] = static_cast<float>(best);
   }

@@ -104,18 +104,22 @@ class Renderer {
   // columns merged into rectangles), drawn face by face into a depth buffer over the floor,
   // each pixel's depth and texture position from its own ray.
   bool renderAbove(const CameraSpec& spec, const CameraPose& pose, CameraFrame* out);
-  struct DownSolid {
+  struct Solid {
     double cx, cy;    // footprint centre
     double hx, hy;    // half sizes along the solid's own axes
     double c, s;      // cos, sin of its yaw
     double zlo, zhi;
     int32_t box;      // box index, or -1 for map columns (the map's world-aligned textures)
   };
-  void buildDownSolids();
+  void buildSolids();
+  // f(id, solid) for each solid whose footprint's bounding box meets [x0, x1] x [y0, y1], once
+  template <class F>
+  void forSolidsMeeting(double x0, double y0, double x1, double y1, F&& f);
   // boxSlab2D for a solid (the same arithmetic for a box)
-  static bool solidSlab2D(const DownSolid& d, double px, double py, double dx, double dy, double* t0, double* t1,
+  static bool solidSlab2D(const Solid& d, double px, double py, double dx, double dy, double* t0, double* t1,
                           int* face);
-  std::vector<DownSolid> down_solids_;
+  std::vector<Solid> solids_;  // the map's rectangles, then the boxes in order
+  std::size_t first_box_solid_ = 0;
   // solids per 1 m bucket of the raster's bounds (a solid in every bucket its footprint's
   // bounding box overlaps)
   double bucket_size_ = 1.0;
@@ -160,7 +164,7 @@ class Renderer {
     std::vector<uint32_t> claim;
   };
   LevelScratch level_;
-  // Per frame of a level camera: the solids (down_solids_) whose footprint may meet each
+  // Per frame of a level camera: the solids (solids_) whose footprint may meet each
   // column's ray within the range, from their corners' image span.
   struct ColumnSpan {
     uint32_t id;
