@@ -100,21 +100,30 @@ TEST(Laser, RangesToWalls) {
   EXPECT_TRUE(std::isinf(at(0.0)));
 }
 
+// Every third cell of the reachable free floor, both ways (poses for the agreement tests), and
+// the shipped worlds with a real map loaded as a world (map columns).
+std::vector<Point2D> freeCells(const GridMap& gt) {
+  std::vector<Point2D> free;
+  for (int y = 0; y < gt.height(); y += 3)
+    for (int x = 0; x < gt.width(); x += 3)
+      if (gt.at(x, y) == 0) free.push_back(gt.cellCenter(x, y));
+  return free;
+}
+
+std::vector<std::pair<std::string, std::string>> agreementWorlds() {
+  return {{"house", sourceDir() + "/worlds/house.yaml"},
+          {"warehouse", sourceDir() + "/worlds/warehouse.yaml"},
+          {"aws_house map", writeWorld("name: aws_house\nmap: " + houseMap() + "\nrobots: [{name: r, pose: [0.0, 0.0, 0.0]}]\n")}};
+}
+
 // Renderer::scan lists each solid for the beams its angular span covers; every beam tested
 // against every solid gives the same ranges, for full and partial fields of view (spans that
 // wrap past the first beam, or past the field's ends) and heights below and above furniture.
 TEST(Laser, CulledScanEqualsEveryBeamAgainstEverySolid) {
-  const std::vector<std::string> paths = {
-      sourceDir() + "/worlds/house.yaml", sourceDir() + "/worlds/warehouse.yaml",
-      writeWorld("name: aws_house\nmap: " + houseMap() + "\nrobots: [{name: r, pose: [0.0, 0.0, 0.0]}]\n")};
-  for (const std::string& path : paths) {
+  for (const auto& [name, path] : agreementWorlds()) {
     const auto w = openWorld(path);
     Renderer r(*w->geometry);
-    std::vector<Point2D> free;
-    const GridMap& gt = w->ground_truth;
-    for (int y = 0; y < gt.height(); y += 3)
-      for (int x = 0; x < gt.width(); x += 3)
-        if (gt.at(x, y) == 0) free.push_back(gt.cellCenter(x, y));
+    const std::vector<Point2D> free = freeCells(w->ground_truth);
     ASSERT_GT(free.size(), 1000u);
     long beams = 0, returns = 0;
     for (const auto& [n, fov] : std::vector<std::pair<int, double>>{{180, 360.0}, {97, 270.0}, {31, 90.0}, {1, 10.0}})
@@ -201,18 +210,10 @@ TEST(Camera, BlurSigmaBlursIntensityOnly) {
 // drawn face by face into a depth buffer) and tilted downward cameras (azimuth bins), on the
 // shipped worlds (boxes) and on a real map loaded as a world (map columns).
 TEST(Camera, FastRenderersAgreeWithThePerPixelRayMarcher) {
-  const std::vector<std::pair<std::string, std::string>> worlds = {
-      {"house", sourceDir() + "/worlds/house.yaml"},
-      {"warehouse", sourceDir() + "/worlds/warehouse.yaml"},
-      {"aws_house map", writeWorld("name: aws_house\nmap: " + houseMap() + "\nrobots: [{name: r, pose: [0.0, 0.0, 0.0]}]\n")}};
-  for (const auto& [name, path] : worlds) {
+  for (const auto& [name, path] : agreementWorlds()) {
     const auto w = openWorld(path);
     Renderer r(*w->geometry);
-    std::vector<Point2D> free;
-    const GridMap& gt = w->ground_truth;
-    for (int y = 0; y < gt.height(); y += 3)
-      for (int x = 0; x < gt.width(); x += 3)
-        if (gt.at(x, y) == 0) free.push_back(gt.cellCenter(x, y));
+    const std::vector<Point2D> free = freeCells(w->ground_truth);
     ASSERT_GT(free.size(), 1000u);
     // above the tallest solid (the condition of the path that draws faces)
     const double altitude = w->geometry->maxHeight() + 1.5;
