@@ -346,11 +346,15 @@ void Renderer::gatherColumnSolids(const CameraPose& pose, const CameraSpec& spec
     }
     col_spans_.push_back({id, c0, c1});
   });
-  // counting sort into per-column lists
-  col_begin_.assign(static_cast<std::size_t>(W) + 1, 0);
+  listSpans(W);
+}
+
+void Renderer::listSpans(int slots) {
+  // counting sort of col_spans_ into per-slot lists
+  col_begin_.assign(static_cast<std::size_t>(slots) + 1, 0);
   for (const ColumnSpan& c : col_spans_)
     for (int u = c.c0; u <= c.c1; ++u) ++col_begin_[static_cast<std::size_t>(u) + 1];
-  for (int u = 0; u < W; ++u) col_begin_[static_cast<std::size_t>(u) + 1] += col_begin_[static_cast<std::size_t>(u)];
+  for (int u = 0; u < slots; ++u) col_begin_[static_cast<std::size_t>(u) + 1] += col_begin_[static_cast<std::size_t>(u)];
   col_ids_.resize(col_begin_.back());
   col_fill_.assign(col_begin_.begin(), col_begin_.end() - 1);
   for (const ColumnSpan& c : col_spans_)
@@ -372,13 +376,13 @@ void Renderer::collectIntervals(int column, double px, double py, double dx, dou
     if (!solidSlab2D(d, px, py, dx, dy, &t0, &t1, &f) || t0 > s_max) continue;
     t0 = std::max(t0, 0.0);
     const bool map = d.box < 0;
-    intervals_.push_back({t0, t1, d.zlo, d.zhi, map ? 0 : 1, f, map ? 0u : static_cast<uint32_t>(d.box)});
+    intervals_.push_back({t0, t1, d.zlo, d.zhi, map ? 0 : 1, f, map ? 0u : static_cast<uint32_t>(d.box), col_ids_[i]});
     if (blocksAll(t0, d.zlo, d.zhi)) block = std::min(block, t0);
   }
   // nearest first (ties by solid: the same order whatever the lists' order); nothing behind an
   // interval that hides the whole column matters
   std::sort(intervals_.begin(), intervals_.end(), [](const Interval& a, const Interval& b) {
-    return a.s_in != b.s_in ? a.s_in < b.s_in : a.kind != b.kind ? a.kind < b.kind : a.box < b.box;
+    return a.s_in != b.s_in ? a.s_in < b.s_in : a.solid < b.solid;
   });
   while (!intervals_.empty() && intervals_.back().s_in > block) intervals_.pop_back();
   // The entry point of an interval is the same for every row: its face's texture coordinate too.
@@ -512,12 +516,12 @@ bool Renderer::renderAbove(const CameraSpec& spec, const CameraPose& pose, Camer
   // The ray of pixel (u, v) per metre of depth is D = R (a, b, 1), a = (u - cx) / fx,
   // b = (v - cy) / fy. The optical x axis is horizontal (no roll), so D's height rate dz
   // depends on the row alone, and within a row D's horizontal part is affine in a.
-  down_a_.resize(static_cast<std::size_t>(W));
-  for (int u = 0; u < W; ++u) down_a_[static_cast<std::size_t>(u)] = (u - ccx) / fx;
-  const double* A = down_a_.data();
+  above_a_.resize(static_cast<std::size_t>(W));
+  for (int u = 0; u < W; ++u) above_a_[static_cast<std::size_t>(u)] = (u - ccx) / fx;
+  const double* A = above_a_.data();
   const double xx = R(0, 0), xy = R(1, 0);  // D's horizontal part = (xx, xy) a + row_x, row_y
-  using Row = DownRow;
-  std::vector<Row>& rows = down_rows_;
+  using Row = AboveRow;
+  std::vector<Row>& rows = above_rows_;
   rows.resize(static_cast<std::size_t>(H));
   for (int v = 0; v < H; ++v) {
     const double b = (v - ccy) / fy;
@@ -558,8 +562,8 @@ bool Renderer::renderAbove(const CameraSpec& spec, const CameraPose& pose, Camer
       fy0 = std::min(fy0, pose.y + t * d.y());
       fy1 = std::max(fy1, pose.y + t * d.y());
     }
-  down_candidates_.clear();
-  forSolidsMeeting(fx0, fy0, fx1, fy1, [&](uint32_t id, const Solid&) { down_candidates_.push_back(id); });
+  above_candidates_.clear();
+  forSolidsMeeting(fx0, fy0, fx1, fy1, [&](uint32_t id, const Solid&) { above_candidates_.push_back(id); });
   // Faces in camera coordinates, clipped to depth >= kNear and projected.
   constexpr double kNear = 1e-4;
   auto draw = [&](const Eigen::Vector3d* world, int n, auto&& span) {
@@ -587,7 +591,7 @@ bool Renderer::renderAbove(const CameraSpec& spec, const CameraPose& pose, Camer
       img[k] = {ccx + fx * clipped[k].x() / clipped[k].z(), ccy + fy * clipped[k].y() / clipped[k].z()};
     rasterizeConvex(img, m, W, H, span);
   };
-  for (const uint32_t id : down_candidates_) {
+  for (const uint32_t id : above_candidates_) {
     const Solid& d = solids_[id];
     const double lc[4][2] = {{d.hx, d.hy}, {-d.hx, d.hy}, {-d.hx, -d.hy}, {d.hx, -d.hy}};
     Eigen::Vector3d top[4], bottom[4];
@@ -921,11 +925,12 @@ void Renderer::scanImpl(const LaserSpec& spec, double x, double y, double z, dou
         col_spans_.push_back({id, 0, static_cast<int>(h - n)});
       }
     } else {
-      for (const long shift : {0L, -1L, 1L}) {  // the span, and the same directions a turn away
-        const long span = inc > 0 ? std::lround(2 * M_PI / inc) : 0;
-        const long l = std::max(0L, lo + shift * span), h = std::min<long>(n - 1, hi + shift * span);
+      // a partial field: the span (from a start in [-pi, pi] relative to beam 0), and the same
+      // directions a turn later (the margins cover the rounding of a turn to whole beams)
+      const long turn = std::lround(2 * M_PI / inc);
+      for (const long shift : {0L, turn}) {
+        const long l = std::max(0L, lo + shift), h = std::min<long>(n - 1, hi + shift);
         if (l <= h) col_spans_.push_back({id, static_cast<int>(l), static_cast<int>(h)});
-        if (inc <= 0) break;
       }
     }
   };
@@ -954,18 +959,11 @@ void Renderer::scanImpl(const LaserSpec& spec, double x, double y, double z, dou
       dmax = std::max(dmax, delta);
     }
     const double start = std::remainder(phi + dmin - a0, 2 * M_PI);  // relative to beam 0
-    const double lo = std::floor((start < 0 && full ? start + 2 * M_PI : start) / inc) - 1;
+    const double lo = std::floor(start / inc) - 1;
     const double hi = lo + std::ceil((dmax - dmin) / inc) + 3;
     add(id, static_cast<long>(lo), static_cast<long>(hi));
   });
-  col_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (const ColumnSpan& c : col_spans_)
-    for (int b = c.c0; b <= c.c1; ++b) ++col_begin_[static_cast<std::size_t>(b) + 1];
-  for (int b = 0; b < n; ++b) col_begin_[static_cast<std::size_t>(b) + 1] += col_begin_[static_cast<std::size_t>(b)];
-  col_ids_.resize(col_begin_.back());
-  col_fill_.assign(col_begin_.begin(), col_begin_.end() - 1);
-  for (const ColumnSpan& c : col_spans_)
-    for (int b = c.c0; b <= c.c1; ++b) col_ids_[col_fill_[static_cast<std::size_t>(b)]++] = c.id;
+  listSpans(n);
   for (int i = 0; i < n; ++i) {
     const double a = a0 + i * inc;
     const double ex = std::cos(a), ey = std::sin(a);

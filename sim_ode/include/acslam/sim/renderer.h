@@ -88,6 +88,7 @@ class Renderer {
     int kind;             // 0 map column, 1 box
     int face;             // entry face: 0 = x-normal, 1 = y-normal (map); box local axis (box)
     uint32_t box;
+    uint32_t solid = 0;  // index into solids_ (level columns: the tie-break of equal s_in)
     // texture of the entry face at the entry point, the same for every row of the column
     double tex_u = 0;
     const TexTable* tex = nullptr;
@@ -127,12 +128,12 @@ class Renderer {
   std::vector<uint32_t> bucket_begin_, bucket_ids_;
   std::vector<uint32_t> solid_stamp_;
   uint32_t solid_stamp_now_ = 0;
-  std::vector<uint32_t> down_candidates_;
-  std::vector<double> down_a_;  // (u - cx) / fx
-  struct DownRow {
+  std::vector<uint32_t> above_candidates_;
+  std::vector<double> above_a_;  // (u - cx) / fx
+  struct AboveRow {
     double b, rx, ry, dz;
   };
-  std::vector<DownRow> down_rows_;
+  std::vector<AboveRow> above_rows_;
   bool boxSlab2D(uint32_t box, double px, double py, double dx, double dy, double* t0, double* t1, int* face) const;
   uint8_t shadeSide(const Interval& iv, double x, double y, double z) const;
   uint8_t shadeHorizontal(int kind, uint32_t box, double x, double y, bool top) const;
@@ -171,6 +172,8 @@ class Renderer {
     int c0, c1;
   };
   void gatherColumnSolids(const CameraPose& pose, const CameraSpec& spec, const LevelScratch& L);
+  // col_spans_ into per-slot lists (columns or beams 0 .. slots - 1): col_begin_, col_ids_
+  void listSpans(int slots);
   std::vector<ColumnSpan> col_spans_;
   std::vector<uint32_t> col_begin_, col_fill_, col_ids_;
 };
