@@ -2,6 +2,7 @@
 // error, non-zero exit, never a crash).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -226,6 +227,27 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   long rows = 0;
   while (std::getline(tr, line)) ++rows;
   EXPECT_EQ(rows, 3 * 150);  // 5 Hz for 30 s, three agents
+  // the edge calibration line after each agent's: every keyframe but the first has its tracking
+  // or odometry edge, and the tracking edges' errors and claimed sigmas are positive numbers
+  std::stringstream printed(r.out);
+  long keyframes = -1;
+  int calibrations = 0;
+  while (std::getline(printed, line)) {
+    const auto k = line.find(" keyframes, D-opt");
+    if (k != std::string::npos) keyframes = std::stol(line.substr(line.rfind(", ", k) + 2));
+    if (line.find("edge yaw vs truth") == std::string::npos) continue;
+    ++calibrations;
+    long tracking = 0, odometry = 0;
+    double err = 0, sigma = 0;
+    ASSERT_EQ(std::sscanf(line.c_str() + line.find(" tracking "), " tracking %ld edges %lf deg, %lf deg", &tracking, &err, &sigma), 3) << line;
+    if (line.find(" odometry ") != std::string::npos) {
+      ASSERT_EQ(std::sscanf(line.c_str() + line.find(" odometry "), " odometry %ld", &odometry), 1) << line;
+    }
+    EXPECT_EQ(tracking + odometry, keyframes - 1) << line;
+    EXPECT_GT(err, 0.0) << line;
+    EXPECT_GT(sigma, 0.0) << line;
+  }
+  EXPECT_EQ(calibrations, 3) << r.out;
   // the merged map next to the ground truth: two panels of the same size (a 24 px title row, an
   // 8 px gap), each with free (white) and occupied (black) cells
   const cv::Mat both = cv::imread(out + "/merged_vs_truth.png", cv::IMREAD_GRAYSCALE);
@@ -240,7 +262,8 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
                           "--uav-inlier-threshold 2", "--uav-inlier-threshold", "--uav-heading sideways", "--inlier-threshold -0.1",
                           "--inlier-sigma-px 0", "--min-inliers 2", "--min-inliers 12.5", "--min-inliers",
                           "--reloc-min-inliers 1001", "--guided-radius 0.5", "--guided-ratio 1.5",
-                          "--guided-max-distance 300", "--guided-max-distance 50.5"}) {
+                          "--guided-max-distance 300", "--guided-max-distance 50.5", "--loop-information-scale 0",
+                          "--uav-loop-information-scale 2000", "--loop-information-scale"}) {
     const auto e = runCommand(sim + " bench-slam --world " + sourceDir() + "/worlds/house.yaml --duration 1 --out " + out +
                               " " + bad);
     EXPECT_EQ(e.exit_code, 2) << bad << "\n" << e.out;

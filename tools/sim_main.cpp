@@ -928,11 +928,13 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       }
       std::cout << "    edge yaw vs truth (RMS error, RMS claimed sigma, mean squared normalised error):";
       const char* names[3] = {"tracking", "loop closure", "odometry"};
+      const char* sep = " ";
       for (int k = 0; k < 3; ++k) {
         if (!acc[k].n) continue;
-        std::cout << " " << names[k] << " " << acc[k].n << " edges " << std::setprecision(3)
+        std::cout << sep << names[k] << " " << acc[k].n << " edges " << std::setprecision(3)
                   << std::sqrt(acc[k].e2 / acc[k].n) * 180 / M_PI << " deg, " << std::sqrt(acc[k].s2 / acc[k].n) * 180 / M_PI
-                  << " deg, " << acc[k].z2 / acc[k].n << (k < 2 ? ";" : "");
+                  << " deg, " << acc[k].z2 / acc[k].n;
+        sep = "; ";
       }
       std::cout << "\n";
     }
