@@ -69,6 +69,7 @@ add_library(acslam_core
   core/src/slam/block_cholesky.cpp
   core/src/slam/rgbd_frame.cpp
   core/src/slam/tracker.cpp
+  core/src/slam/depth_icp.cpp
   core/src/slam/uncertainty.cpp
   core/src/exploration/assignment.cpp
   core/src/exploration/executor.cpp
@@ -244,7 +245,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} acslam_plugin_algorithms acslam_core gtest_main)
   endforeach()
   # Simulator tests: plain gtest.
-  foreach(t test_sim_world test_sim_physics test_sim_sensors test_slam_tracking test_orb_features test_oracle)
+  foreach(t test_sim_world test_sim_physics test_sim_sensors test_slam_tracking test_depth_icp test_orb_features test_oracle)
     catkin_add_gtest(${t} test/${t}.cpp)
     add_dependencies(acslam_unit_tests ${t})
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS})

@@ -263,7 +263,8 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
                           "--inlier-sigma-px 0", "--min-inliers 2", "--min-inliers 12.5", "--min-inliers",
                           "--reloc-min-inliers 1001", "--guided-radius 0.5", "--guided-ratio 1.5",
                           "--guided-max-distance 300", "--guided-max-distance 50.5", "--loop-information-scale 0",
-                          "--uav-loop-information-scale 2000", "--loop-information-scale"}) {
+                          "--uav-loop-information-scale 2000", "--loop-information-scale",
+                          "--loop-icp-information-scale 0", "--loop-icp-information-scale"}) {
     const auto e = runCommand(sim + " bench-slam --world " + sourceDir() + "/worlds/house.yaml --duration 1 --out " + out +
                               " " + bad);
     EXPECT_EQ(e.exit_code, 2) << bad << "\n" << e.out;

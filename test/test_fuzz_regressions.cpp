@@ -204,7 +204,8 @@ TEST(ExperimentSettings, EverySurveySettingIsInTheSurveyKey) {
   for (std::string k; std::getline(list, k, ',');) keys.push_back(k.substr(k.find_first_not_of(' ')));
   ASSERT_GE(keys.size(), 15u) << err;
   // the ground robots' loop, the CSV, the ground robots' camera height
-  const std::set<std::string> not_read = {"control_rate", "sample_period", "ground_fixed_height"};
+  // and the ground robots' depth alignment
+  const std::set<std::string> not_read = {"control_rate", "sample_period", "ground_fixed_height", "depth_icp"};
   const acslam::experiment::Settings d = acslam::experiment::parseSettings(YAML::Load("experiment: {}"), "m.yaml");
   const std::string base = acslam::experiment::surveySettingsKey(d);
   for (const std::string& k : keys) {
@@ -279,6 +280,25 @@ TEST(ExperimentSettings, InlierThresholdsReachTheirAgentsAndTheUavHeadingParses)
       YAML::Load("experiment:\n  loop_information_scale: 0.5\n  uav_loop_information_scale: 2\n"), "m.yaml");
   EXPECT_EQ(acslam::experiment::slamParams(g, li, {}).tracker.loop_information_scale, 0.5);
   EXPECT_EQ(acslam::experiment::slamParams(u, li, {}).tracker.loop_information_scale, 2.0);
+  // the depth alignment: on for the ground robots and off for the UAVs by default, each key its
+  // agents', the LOST frames and the loop closures together, with the camera's depth noise
+  g.camera.depth_noise = 0.0012;
+  EXPECT_TRUE(acslam::experiment::slamParams(g, d, {}).tracker.depth_icp);
+  EXPECT_TRUE(acslam::experiment::slamParams(g, d, {}).tracker.loop_icp);
+  EXPECT_FALSE(acslam::experiment::slamParams(u, d, {}).tracker.depth_icp);
+  EXPECT_FALSE(acslam::experiment::slamParams(u, d, {}).tracker.loop_icp);
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.icp.depth_noise, 0.0012);
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.loop_icp_params.depth_noise, 0.0012);
+  EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.loop_icp_params.information_scale, 1.0);
+  const acslam::experiment::Settings di = acslam::experiment::parseSettings(
+      YAML::Load("experiment:\n  depth_icp: false\n  uav_depth_icp: true\n  loop_icp_information_scale: 4\n"), "m.yaml");
+  EXPECT_FALSE(acslam::experiment::slamParams(g, di, {}).tracker.depth_icp);
+  EXPECT_FALSE(acslam::experiment::slamParams(g, di, {}).tracker.loop_icp);
+  EXPECT_TRUE(acslam::experiment::slamParams(u, di, {}).tracker.depth_icp);
+  EXPECT_TRUE(acslam::experiment::slamParams(u, di, {}).tracker.loop_icp);
+  EXPECT_EQ(acslam::experiment::slamParams(u, di, {}).tracker.loop_icp_params.information_scale, 4.0);
+  EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  loop_icp_information_scale: 0\n"), "m.yaml"); }),
+            "m.yaml: line 2: experiment.loop_icp_information_scale = '0': out of range [0.001, 1000]");
   EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  loop_information_scale: 0\n"), "m.yaml"); }),
             "m.yaml: line 2: experiment.loop_information_scale = '0': out of range [0.001, 1000]");
   EXPECT_EQ(errorOf([] { acslam::experiment::parseSettings(YAML::Load("experiment:\n  guided_max_distance: 64.5\n"), "m.yaml"); }),

@@ -6,15 +6,18 @@
 #include <cstring>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "acslam/sim/simulator.h"
 #include "acslam/sim/slam_adapters.h"
 #include "acslam/metrics/map_quality.h"
 #include "acslam/slam/agent_slam.h"
+#include "acslam/slam/depth_icp.h"
 #include "acslam/slam/svd3.h"
 #include "acslam/slam/tracker.h"
 #include "sim_helpers.h"
@@ -661,8 +664,13 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   // and one whose loop closures' information is scaled (TrackerParams::loop_information_scale)
   TrackerParams scaled = with;
   scaled.loop_information_scale = 0.25;
+  // and the fixed-height tracker with its loop closures refined by the depth (loop_icp)
+  TrackerParams refined = planar;
+  refined.depth_icp = refined.loop_icp = true;
+  refined.icp.depth_noise = refined.loop_icp_params.depth_noise = spec.depth_noise;
   Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without), lv(cameraOf(spec), level), fh(cameraOf(spec), planar),
-      sc(cameraOf(spec), scaled);
+      sc(cameraOf(spec), scaled), ri(cameraOf(spec), refined);
+  std::map<double, Eigen::Isometry3d> truth_at;  // camera pose by frame stamp
   OrbExtractor orb;
   Eigen::Isometry3d truth_cam = Eigen::Isometry3d::Identity();
   Pose2D last_odom = sim.odometry(0);
@@ -678,9 +686,13 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
     const Matrix6d info = odometryIncrementInformation(last_odom, o, base_T_cam, AgentSlamParams::OdometryNoiseModel{});
     lv.track(rf, &odom_T_cam, &info);
     fh.track(rf, &odom_T_cam, &info);
+    RgbdFrame with_cloud = rf;
+    with_cloud.cloud = buildDepthCloud(f.depth, cameraOf(spec), refined.icp.cloud_step, spec.depth_noise);
+    ri.track(with_cloud, &odom_T_cam, &info);
     last_odom = o;
     const sim::BodyState s = sim.truth(0);
     truth_cam = basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam;
+    truth_at[f.stamp] = truth_cam;
   });
   ASSERT_TRUE(driveCorridorLap(sim)) << "the script did not finish the lap";
   const double e_lc = (lc.pose().translation() - truth_cam.translation()).norm();
@@ -723,6 +735,31 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   double lv_dz = 0;
   for (const Keyframe& k : lv.keyframes()) lv_dz = std::max(lv_dz, std::fabs(k.world_T_camera.translation().z() - planar.camera_height));
   EXPECT_GT(lv_dz, 1e-4) << "the 4-dof tracker's heights vary (else the fixed height shows nothing)";
+  // the refined tracker: its loop closures' edges moved by the depth alignment and gained its
+  // information (the sum of the RANSAC's and the depth's)
+  ASSERT_GE(ri.icpLoops(), 1);
+  EXPECT_LE(ri.icpLoops(), ri.loopClosures());
+  EXPECT_EQ(fh.icpLoops(), 0);
+  const PoseGraphEdge r1 = firstLoop(ri), f1 = firstLoop(fh);
+  // no LOST frame on the lap: the two trackers are the same up to the first closure, which the
+  // depth moved and whose information it added to (a positive semi-definite difference)
+  ASSERT_EQ(ri.icpFrames(), 0);
+  ASSERT_EQ(r1.from, f1.from);
+  ASSERT_EQ(r1.to, f1.to);
+  EXPECT_FALSE(r1.from_T_to.isApprox(f1.from_T_to, 1e-9));
+  const Matrix6d added = r1.information - f1.information;
+  EXPECT_GT(added.trace(), 0.0);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6d>(added).eigenvalues().minCoeff(), -1e-6 * added.trace());
+  auto yawError = [&](const Tracker& t, const PoseGraphEdge& e) {
+    const Eigen::Isometry3d truth = truth_at.at(t.keyframes()[static_cast<std::size_t>(e.from)].stamp).inverse() *
+                                    truth_at.at(t.keyframes()[static_cast<std::size_t>(e.to)].stamp);
+    return angleDeg(truth.linear().transpose() * e.from_T_to.linear());
+  };
+  RecordProperty("first_loop_yaw_error_mdeg", static_cast<int>(1000 * yawError(fh, f1)));
+  RecordProperty("first_loop_yaw_error_refined_mdeg", static_cast<int>(1000 * yawError(ri, r1)));
+  const double e_ri = (ri.pose().translation() - truth_cam.translation()).norm();
+  EXPECT_LT(e_ri, e_nolc) << "fixed-height tracking with refined loop closures";
+  RecordProperty("end_error_refined_mm", static_cast<int>(1000 * e_ri));
   RecordProperty("end_error_level_mm", static_cast<int>(1000 * e_lv));
   RecordProperty("loop_closures", lc.loopClosures());
   RecordProperty("end_error_lc_mm", static_cast<int>(1000 * e_lc));

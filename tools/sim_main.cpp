@@ -670,6 +670,10 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   double gate = std::numeric_limits<double>::infinity();
   double uav_inlier_threshold = 0, inlier_threshold = 0;  // 0: the tracker's default (RansacParams::inlier_threshold)
   double loop_info = 0, uav_loop_info = 0;                // 0: the experiment's (Settings::loop_information_scale)
+  // the depth alignment of LOST frames and loop closures (Settings::depth_icp, uav_depth_icp,
+  // loop_icp_information_scale; 0: the experiment's)
+  bool depth_icp = acslam::experiment::Settings{}.depth_icp, uav_depth_icp = acslam::experiment::Settings{}.uav_depth_icp;
+  double loop_icp_info = 0;
   double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
   // < 0: the experiment's defaults (Settings::guided_radius, guided_ratio, guided_max_distance)
   double guided_radius = -1, guided_ratio = -1, guided_max_distance = -1;
@@ -706,6 +710,10 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       loop_info = number(i, "scale", "a scale in [0.001, 1000] (the default is 1; calibrated: 0.18)", [](double x) { return x >= 0.001 && x <= 1000; });
     else if (args[i] == "--uav-loop-information-scale")
       uav_loop_info = number(i, "scale", "a scale in [0.001, 1000] (the default is 1; calibrated: 0.72)", [](double x) { return x >= 0.001 && x <= 1000; });
+    else if (args[i] == "--no-depth-icp") depth_icp = false;
+    else if (args[i] == "--uav-depth-icp") uav_depth_icp = true;
+    else if (args[i] == "--loop-icp-information-scale")
+      loop_icp_info = number(i, "scale", "a scale in [0.001, 1000] (the default is 1)", [](double x) { return x >= 0.001 && x <= 1000; });
     else if (args[i] == "--guided-radius")
       guided_radius = number(i, "px", "a radius in [1, 100] px (the default is 6)", [](double x) { return x >= 1 && x <= 100; });
     else if (args[i] == "--guided-ratio")
@@ -756,6 +764,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     if (uav_inlier_threshold > 0) settings.uav_inlier_threshold = uav_inlier_threshold;
     if (loop_info > 0) settings.loop_information_scale = loop_info;
     if (uav_loop_info > 0) settings.uav_loop_information_scale = uav_loop_info;
+    settings.depth_icp = depth_icp;
+    settings.uav_depth_icp = uav_depth_icp;
+    if (loop_icp_info > 0) settings.loop_icp_information_scale = loop_icp_info;
     settings.inlier_sigma_px = inlier_sigma_px;
     acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
     p.tracker.odom_fusion_gate = gate;
@@ -892,7 +903,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     }
     std::cout << "  " << sim.robot(i).name << ": ATE RMSE " << r_lc << " m (no loop closure " << r_no
               << " m), keyframe trajectory " << k_lc << " m (" << k_no << " m), odometry fused in "
-              << a.lc->tracker().fusedFrames() << " frames (gated " << a.lc->tracker().gatedFrames() << "), "
+              << a.lc->tracker().fusedFrames() << " frames (gated " << a.lc->tracker().gatedFrames() << "), depth-aligned "
+              << a.lc->tracker().icpFrames() << " LOST frames and " << a.lc->tracker().icpLoops() << " loop closures, "
               << a.lc->tracker().loopClosures() << " loop closures, " << a.lc->tracker().lostEvents() << " LOST events, "
               << a.lc->tracker().keyframes().size() << " keyframes, D-opt " << std::setprecision(6) << a.lc->dOptimality()
               << std::setprecision(3) << "; per frame: tracking " << 1000 * tm.tracking_s / std::max(1L, tm.frames)

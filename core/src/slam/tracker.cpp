@@ -79,6 +79,8 @@ void Tracker::addKeyframe(const RgbdFrame& frame, const Eigen::Isometry3d& pose,
   k.stamp = frame.stamp;
   k.world_T_camera = pose;
   k.frame = frame;
+  // the latest frame's cloud is kept apart; a keyframe keeps a subsampled one for loop closures
+  k.frame.cloud = params_.loop_icp ? subsampleCloud(frame.cloud, params_.loop_icp_subsample) : DepthCloud{};
   if (ref_ >= 0) {
     PoseGraphEdge e;
     e.from = keyframes_[static_cast<std::size_t>(ref_)].id;
@@ -123,6 +125,19 @@ bool Tracker::closeLoop() {
     edge.type = PoseGraphEdge::Type::LoopClosure;
     edge.from_T_to = old.world_T_camera.inverse() * e.T;
     edge.information = params_.loop_information_scale * e.information;
+    if (params_.loop_icp && !old.frame.cloud.empty() && !cur.frame.cloud.empty()) {
+      const DepthIcpResult ir =
+          alignDepthIcp(cur.frame.cloud, old.frame.cloud, camera_, edge.from_T_to, edge.information, params_.loop_icp_params);
+      if (ir.ok) {
+        const Eigen::Isometry3d d = edge.from_T_to.inverse() * ir.dst_T_src;
+        if (d.translation().norm() <= 0.10 && angleOf(d.linear()) <= 2.0 * M_PI / 180) {
+          edge.from_T_to = ir.dst_T_src;
+          if (params_.level_motion) edge.from_T_to = old.world_T_camera.inverse() * levelled(old.world_T_camera * ir.dst_T_src);
+          edge.information += ir.information;
+          ++icp_loops_;
+        }
+      }
+    }
     edges_.push_back(edge);
     graph_.addEdge({edge.from, edge.to, edge.from_T_to, edge.information, true});
     graph_.optimize(20);
@@ -135,6 +150,15 @@ bool Tracker::closeLoop() {
 }
 
 TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom, const Matrix6d* odom_info) {
+  TrackResult r = trackFrame(frame, odom, odom_info);
+  if (params_.depth_icp) {
+    last_cloud_ = frame.cloud;
+    last_pose_ = world_T_camera_;
+  }
+  return r;
+}
+
+TrackResult Tracker::trackFrame(const RgbdFrame& frame, const Eigen::Isometry3d* odom, const Matrix6d* odom_info) {
   TrackResult r;
   // Prediction from odometry (or constant position).
   Eigen::Isometry3d predicted = world_T_camera_;
@@ -272,14 +296,28 @@ TrackResult Tracker::track(const RgbdFrame& frame, const Eigen::Isometry3d* odom
     r.relocalized = true;
     r.inliers = static_cast<int>(best.inliers.size());
   } else {
-    world_T_camera_ = predicted;  // odometry fallback
+    // odometry fallback, aligned by the depth if it can
+    Eigen::Isometry3d fallback = predicted;
+    if (params_.depth_icp && fuse && !last_cloud_.empty() && !frame.cloud.empty()) {
+      const DepthIcpResult ir =
+          alignDepthIcp(frame.cloud, last_cloud_, camera_, last_pose_.inverse() * predicted, *odom_info, params_.icp);
+      if (ir.ok) {
+        Eigen::Isometry3d T = last_pose_ * ir.dst_T_src;
+        if (params_.level_motion) T = levelled(T);
+        if (plausible(T, predicted)) {
+          fallback = T;
+          ++icp_frames_;
+        }
+      }
+    }
+    world_T_camera_ = fallback;
     ++lost_frames_;
     if (params_.reanchor_after_frames > 0 && odom && lost_frames_ >= params_.reanchor_after_frames &&
         frame.validPoints() >= enough) {
       // Odometry edge: about 5 cm and 3 deg standard deviation.
       Matrix6d info = Matrix6d::Zero();
       info.diagonal() << 400, 400, 400, 365, 365, 365;
-      addKeyframe(frame, predicted, PoseGraphEdge::Type::Odometry, info);
+      addKeyframe(frame, fallback, PoseGraphEdge::Type::Odometry, info);
       state_ = SlamState::Ok;
       r.new_keyframe = true;
     }

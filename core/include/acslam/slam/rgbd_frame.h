@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 
+#include "acslam/slam/depth_icp.h"
 #include "acslam/slam/orb_features.h"
 
 namespace acslam {
@@ -41,6 +42,7 @@ struct RgbdFrame {
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;                  // CV_8UC1, 32 bytes per keypoint
   std::vector<Eigen::Vector3d> points;  // camera frame; z = 0 when the depth is invalid
+  DepthCloud cloud;                     // the subsampled depth (TrackerParams::depth_icp), or empty
   int validPoints() const;
   bool hasDepth(std::size_t i) const { return points[i].z() > 0.0; }
 };

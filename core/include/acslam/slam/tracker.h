@@ -109,6 +109,25 @@ struct TrackerParams {
   Eigen::Matrix3d base_R_camera = Eigen::Matrix3d::Identity();
   bool fixed_height = false;
   double camera_height = 0.0;
+  // Depth alignment of the frames ORB cannot track (acslam/slam/depth_icp.h): while Lost (and
+  // on the frame that turns Lost), with odometry and its increment information, the frame's
+  // depth cloud (RgbdFrame::cloud) is aligned to the previous frame's by point-to-plane ICP
+  // with the odometry increment as the prior, instead of taking the odometry's pose as it is;
+  // the re-anchor keyframe after reanchor_after_frames lost frames is placed there too.
+  bool depth_icp = false;
+  DepthIcpParams icp;
+  // Loop closures refined by the depth (with depth_icp): each keyframe keeps its cloud
+  // subsampled by loop_icp_subsample (every 8th pixel: 300 points, 7 KB), and a loop closure's
+  // RANSAC estimate is the prior (its information) of a point-to-plane alignment of the two
+  // keyframes' clouds; the edge is the fused estimate with the sum of the two informations.
+  bool loop_icp = false;
+  int loop_icp_subsample = 2;
+  DepthIcpParams loop_icp_params = [] {
+    DepthIcpParams p;
+    p.max_distance = 0.10;
+    p.min_correspondences = 50;
+    return p;
+  }();
 };
 
 struct Keyframe {
@@ -149,6 +168,7 @@ class Tracker {
                     const Matrix6d* odom_increment_information = nullptr);
 
   SlamState state() const { return state_; }
+  const TrackerParams& params() const { return params_; }
   const Eigen::Isometry3d& pose() const { return world_T_camera_; }
   const std::vector<Keyframe>& keyframes() const { return keyframes_; }
   const std::vector<PoseGraphEdge>& edges() const { return edges_; }
@@ -158,9 +178,15 @@ class Tracker {
   // frames fused with the odometry, and frames where the gate kept the visual estimate alone
   long fusedFrames() const { return fused_frames_; }
   long gatedFrames() const { return gated_frames_; }
+  // Lost frames placed by the depth alignment (TrackerParams::depth_icp)
+  long icpFrames() const { return icp_frames_; }
+  // loop closures whose edge the depth refined (TrackerParams::loop_icp)
+  int icpLoops() const { return icp_loops_; }
   const PoseGraph& graph() const { return graph_; }
 
  private:
+  TrackResult trackFrame(const RgbdFrame& frame, const Eigen::Isometry3d* odom_T_camera,
+                         const Matrix6d* odom_increment_information);
   // Matches `frame` to keyframe k and estimates world_T_camera; ok with enough inliers.
   RigidEstimate estimateAgainst(const Keyframe& k, const RgbdFrame& frame, int* matches,
                                 const Eigen::Isometry3d* predicted = nullptr) const;
@@ -178,7 +204,11 @@ class Tracker {
   Eigen::Isometry3d last_odom_ = Eigen::Isometry3d::Identity();
   bool have_odom_ = false;
   Eigen::Isometry3d pose_at_odom_ = Eigen::Isometry3d::Identity();  // world_T_camera_ of the last frame with odometry
-  long fused_frames_ = 0, gated_frames_ = 0;
+  long fused_frames_ = 0, gated_frames_ = 0, icp_frames_ = 0;
+  int icp_loops_ = 0;
+  // the previous frame's depth cloud and pose (depth_icp)
+  DepthCloud last_cloud_;
+  Eigen::Isometry3d last_pose_ = Eigen::Isometry3d::Identity();
   std::vector<Keyframe> keyframes_;
   std::vector<PoseGraphEdge> edges_;
   int ref_ = -1;

@@ -47,6 +47,11 @@ struct Settings {
   // `bench slam`'s edge calibration line (0.18 and 0.72, see the README) lower its ATE but were
   // not made the default: in the campaign the ground coverage fell (warehouse -10 points, p = 0.08)
   double loop_information_scale = 1.0, uav_loop_information_scale = 1.0;
+  // the depth alignment (TrackerParams::depth_icp and loop_icp, acslam/slam/depth_icp.h) of the
+  // ground robots' LOST frames and loop closures, and the UAVs'; the loop closures' depth
+  // information scale (TrackerParams::loop_icp_params.information_scale)
+  bool depth_icp = true, uav_depth_icp = false;
+  double loop_icp_information_scale = 1.0;
   // > 0: depth-scaled inlier thresholds from the camera's depth noise and a keypoint sigma of
   // this many px (RansacParams::depth_noise, pixel_sigma); 0: the fixed thresholds above only
   double inlier_sigma_px = 0.0;
