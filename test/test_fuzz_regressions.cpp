@@ -290,6 +290,10 @@ TEST(ExperimentSettings, InlierThresholdsReachTheirAgentsAndTheUavHeadingParses)
   EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.icp.depth_noise, 0.0012);
   EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.loop_icp_params.depth_noise, 0.0012);
   EXPECT_EQ(acslam::experiment::slamParams(g, d, {}).tracker.loop_icp_params.information_scale, 1.0);
+  EXPECT_TRUE(acslam::experiment::slamParams(g, d, {}).tracker.loop_icp_verify);
+  EXPECT_FALSE(acslam::experiment::slamParams(
+                   g, acslam::experiment::parseSettings(YAML::Load("experiment:\n  loop_icp_verify: false\n"), "m.yaml"), {})
+                   .tracker.loop_icp_verify);
   const acslam::experiment::Settings di = acslam::experiment::parseSettings(
       YAML::Load("experiment:\n  depth_icp: false\n  uav_depth_icp: true\n  loop_icp_information_scale: 4\n"), "m.yaml");
   EXPECT_FALSE(acslam::experiment::slamParams(g, di, {}).tracker.depth_icp);

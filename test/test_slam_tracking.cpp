@@ -668,8 +668,15 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   TrackerParams refined = planar;
   refined.depth_icp = refined.loop_icp = true;
   refined.icp.depth_noise = refined.loop_icp_params.depth_noise = spec.depth_noise;
+  // and two that see the same images with depth clouds of another scene (fronto-parallel blocks
+  // at random depths, new ones every frame): with loop_icp_verify (the default) the depth refuses
+  // the closures that the ORB matches accepted, without it they close
+  TrackerParams trusting = refined;
+  trusting.loop_icp_verify = false;
   Tracker lc(cameraOf(spec), with), nolc(cameraOf(spec), without), lv(cameraOf(spec), level), fh(cameraOf(spec), planar),
-      sc(cameraOf(spec), scaled), ri(cameraOf(spec), refined);
+      sc(cameraOf(spec), scaled), ri(cameraOf(spec), refined), wrong_depth(cameraOf(spec), refined),
+      wrong_depth_trusted(cameraOf(spec), trusting);
+  std::mt19937 blocks_rng(5);
   std::map<double, Eigen::Isometry3d> truth_at;  // camera pose by frame stamp
   OrbExtractor orb;
   Eigen::Isometry3d truth_cam = Eigen::Isometry3d::Identity();
@@ -689,6 +696,15 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
     RgbdFrame with_cloud = rf;
     with_cloud.cloud = buildDepthCloud(f.depth, cameraOf(spec), refined.icp.cloud_step, spec.depth_noise);
     ri.track(with_cloud, &odom_T_cam, &info);
+    cv::Mat blocks(f.depth.size(), CV_32FC1);
+    std::uniform_real_distribution<float> block_depth(1.0f, 3.0f);
+    for (int r = 0; r < blocks.rows; r += 16)
+      for (int c = 0; c < blocks.cols; c += 16)
+        blocks(cv::Rect(c, r, std::min(16, blocks.cols - c), std::min(16, blocks.rows - r))).setTo(block_depth(blocks_rng));
+    RgbdFrame other_scene = rf;
+    other_scene.cloud = buildDepthCloud(blocks, cameraOf(spec), refined.icp.cloud_step, spec.depth_noise);
+    wrong_depth.track(other_scene, &odom_T_cam, &info);
+    wrong_depth_trusted.track(other_scene, &odom_T_cam, &info);
     last_odom = o;
     const sim::BodyState s = sim.truth(0);
     truth_cam = basePose(spawn.x, spawn.y, spawn.yaw).inverse() * basePose(s.x, s.y, s.yaw) * base_T_cam;
@@ -757,6 +773,11 @@ TEST(Tracker, LoopClosureOnTheCorridorLoopReducesTheEndPointError) {
   };
   RecordProperty("first_loop_yaw_error_mdeg", static_cast<int>(1000 * yawError(fh, f1)));
   RecordProperty("first_loop_yaw_error_refined_mdeg", static_cast<int>(1000 * yawError(ri, r1)));
+  EXPECT_EQ(ri.loopsRejected(), 0) << "the corridor's closures agree with its depth";
+  EXPECT_GE(wrong_depth_trusted.loopClosures(), 1);
+  EXPECT_EQ(wrong_depth_trusted.loopsRejected(), 0);
+  EXPECT_EQ(wrong_depth.loopClosures(), 0);
+  EXPECT_GE(wrong_depth.loopsRejected(), 1);
   const double e_ri = (ri.pose().translation() - truth_cam.translation()).norm();
   EXPECT_LT(e_ri, e_nolc) << "fixed-height tracking with refined loop closures";
   RecordProperty("end_error_refined_mm", static_cast<int>(1000 * e_ri));

@@ -674,6 +674,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   // loop_icp_information_scale; 0: the experiment's)
   bool depth_icp = acslam::experiment::Settings{}.depth_icp, uav_depth_icp = acslam::experiment::Settings{}.uav_depth_icp;
   double loop_icp_info = 0;
+  bool loop_icp_verify = acslam::experiment::Settings{}.loop_icp_verify;
   double inlier_sigma_px = 0;  // > 0: depth-scaled inlier thresholds (RansacParams::depth_noise, pixel_sigma)
   // < 0: the experiment's defaults (Settings::guided_radius, guided_ratio, guided_max_distance)
   double guided_radius = -1, guided_ratio = -1, guided_max_distance = -1;
@@ -712,6 +713,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       uav_loop_info = number(i, "scale", "a scale in [0.001, 1000] (the default is 1; calibrated: 0.72)", [](double x) { return x >= 0.001 && x <= 1000; });
     else if (args[i] == "--no-depth-icp") depth_icp = false;
     else if (args[i] == "--uav-depth-icp") uav_depth_icp = true;
+    else if (args[i] == "--no-loop-icp-verify") loop_icp_verify = false;
     else if (args[i] == "--loop-icp-information-scale")
       loop_icp_info = number(i, "scale", "a scale in [0.001, 1000] (the default is 1)", [](double x) { return x >= 0.001 && x <= 1000; });
     else if (args[i] == "--guided-radius")
@@ -766,6 +768,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     if (uav_loop_info > 0) settings.uav_loop_information_scale = uav_loop_info;
     settings.depth_icp = depth_icp;
     settings.uav_depth_icp = uav_depth_icp;
+    settings.loop_icp_verify = loop_icp_verify;
     if (loop_icp_info > 0) settings.loop_icp_information_scale = loop_icp_info;
     settings.inlier_sigma_px = inlier_sigma_px;
     acslam::AgentSlamParams p = acslam::experiment::slamParams(r, settings, world->spec.odometry_noise);
@@ -904,7 +907,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     std::cout << "  " << sim.robot(i).name << ": ATE RMSE " << r_lc << " m (no loop closure " << r_no
               << " m), keyframe trajectory " << k_lc << " m (" << k_no << " m), odometry fused in "
               << a.lc->tracker().fusedFrames() << " frames (gated " << a.lc->tracker().gatedFrames() << "), depth-aligned "
-              << a.lc->tracker().icpFrames() << " LOST frames and " << a.lc->tracker().icpLoops() << " loop closures, "
+              << a.lc->tracker().icpFrames() << " LOST frames and " << a.lc->tracker().icpLoops() << " loop closures (" << a.lc->tracker().loopsRejected() << " refused), "
               << a.lc->tracker().loopClosures() << " loop closures, " << a.lc->tracker().lostEvents() << " LOST events, "
               << a.lc->tracker().keyframes().size() << " keyframes, D-opt " << std::setprecision(6) << a.lc->dOptimality()
               << std::setprecision(3) << "; per frame: tracking " << 1000 * tm.tracking_s / std::max(1L, tm.frames)

@@ -221,6 +221,7 @@ AgentSlamParams slamParams(const sim::RobotSpec& r, const Settings& st, const si
   p.tracker.depth_icp = p.tracker.loop_icp = r.type == AgentType::Uav ? st.uav_depth_icp : st.depth_icp;
   p.tracker.icp.depth_noise = p.tracker.loop_icp_params.depth_noise = r.camera.depth_noise;
   p.tracker.loop_icp_params.information_scale = st.loop_icp_information_scale;
+  p.tracker.loop_icp_verify = st.loop_icp_verify;
   if (st.inlier_sigma_px > 0) {
     p.tracker.ransac.depth_noise = r.camera.depth_noise;
     p.tracker.ransac.pixel_sigma = st.inlier_sigma_px / sim::pinholeCamera(r.camera).fx;

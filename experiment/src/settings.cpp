@@ -133,6 +133,7 @@ Settings parseSettings(const YAML::Node& root, const std::string& file) {
                {"depth_icp", {nullptr, 0, 0, false, &s.depth_icp}},
                {"uav_depth_icp", {nullptr, 0, 0, false, &s.uav_depth_icp}},
                {"loop_icp_information_scale", {&s.loop_icp_information_scale, 0.001, 1000, false}},
+               {"loop_icp_verify", {nullptr, 0, 0, false, &s.loop_icp_verify}},
                {"inlier_sigma_px", {&s.inlier_sigma_px, 0, 20, false}},
                {"lawnmower_spacing", {&s.lawnmower_spacing, 0.2, 100, false}},
                {"uav_speed", {&s.uav_speed, 0.05, 10, false}},

@@ -126,7 +126,7 @@ std::string surveySettingsKey(const Settings& s) {
     << exact(s.inlier_threshold) << "\nuav_inlier_threshold " << exact(s.uav_inlier_threshold)
     << "\nloop_information_scale " << exact(s.loop_information_scale) << "\nuav_loop_information_scale "
     << exact(s.uav_loop_information_scale) << "\nuav_depth_icp " << s.uav_depth_icp << "\nloop_icp_information_scale "
-    << exact(s.loop_icp_information_scale) << "\ninlier_sigma_px "
+    << exact(s.loop_icp_information_scale) << "\nloop_icp_verify " << s.loop_icp_verify << "\ninlier_sigma_px "
     << exact(s.inlier_sigma_px) << "\nlawnmower_spacing " << exact(s.lawnmower_spacing) << "\nuav_speed "
     << exact(s.uav_speed) << "\nuav_hold_heading " << s.uav_hold_heading << "\nuav_offline " << s.uav_offline << "\n";
   return o.str();

@@ -9,6 +9,12 @@
 
 namespace acslam {
 
+int DepthCloud::validCount() const {
+  int n = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) n += valid(i);
+  return n;
+}
+
 DepthCloud buildDepthCloud(const cv::Mat& depth, const PinholeCamera& camera, int step, double depth_noise) {
   if (step < 1) throw std::invalid_argument("buildDepthCloud: step must be >= 1, got " + std::to_string(step));
   if (depth.empty()) return {};

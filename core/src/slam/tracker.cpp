@@ -128,14 +128,23 @@ bool Tracker::closeLoop() {
     if (params_.loop_icp && !old.frame.cloud.empty() && !cur.frame.cloud.empty()) {
       const DepthIcpResult ir =
           alignDepthIcp(cur.frame.cloud, old.frame.cloud, camera_, edge.from_T_to, edge.information, params_.loop_icp_params);
+      bool agrees = false;
       if (ir.ok) {
         const Eigen::Isometry3d d = edge.from_T_to.inverse() * ir.dst_T_src;
         if (d.translation().norm() <= 0.10 && angleOf(d.linear()) <= 2.0 * M_PI / 180) {
+          agrees = true;
           edge.from_T_to = ir.dst_T_src;
           if (params_.level_motion) edge.from_T_to = old.world_T_camera.inverse() * levelled(old.world_T_camera * ir.dst_T_src);
           edge.information += ir.information;
           ++icp_loops_;
         }
+      }
+      // (only where both clouds could have matched: a keyframe without depth is not evidence)
+      const int enough_points = params_.loop_icp_params.min_correspondences;
+      if (!agrees && params_.loop_icp_verify && old.frame.cloud.validCount() >= enough_points &&
+          cur.frame.cloud.validCount() >= enough_points) {
+        ++loops_rejected_;
+        continue;
       }
     }
     edges_.push_back(edge);

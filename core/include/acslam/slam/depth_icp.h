@@ -30,6 +30,7 @@ struct DepthCloud {
   std::vector<Eigen::Vector3f> points, normals;
   bool empty() const { return points.empty(); }
   bool valid(std::size_t i) const { return points[i].z() > 0.0f; }
+  int validCount() const;
 };
 
 // depth: CV_32FC1 metres (0 or NaN invalid). step >= 1. depth_noise: the camera's (sigma =

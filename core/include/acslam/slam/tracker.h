@@ -121,6 +121,11 @@ struct TrackerParams {
   // RANSAC estimate is the prior (its information) of a point-to-plane alignment of the two
   // keyframes' clouds; the edge is the fused estimate with the sum of the two informations.
   bool loop_icp = false;
+  // ... and a closure whose clouds (each with at least min_correspondences valid points) the
+  // alignment cannot bring within 10 cm and 2 deg of the RANSAC's estimate (too few
+  // correspondences, or moved further) is refused as inconsistent with the depth: the next
+  // candidate is tried
+  bool loop_icp_verify = true;
   int loop_icp_subsample = 2;
   DepthIcpParams loop_icp_params = [] {
     DepthIcpParams p;
@@ -182,6 +187,8 @@ class Tracker {
   long icpFrames() const { return icp_frames_; }
   // loop closures whose edge the depth refined (TrackerParams::loop_icp)
   int icpLoops() const { return icp_loops_; }
+  // loop closures the depth refused (TrackerParams::loop_icp_verify)
+  int loopsRejected() const { return loops_rejected_; }
   const PoseGraph& graph() const { return graph_; }
 
  private:
@@ -205,7 +212,7 @@ class Tracker {
   bool have_odom_ = false;
   Eigen::Isometry3d pose_at_odom_ = Eigen::Isometry3d::Identity();  // world_T_camera_ of the last frame with odometry
   long fused_frames_ = 0, gated_frames_ = 0, icp_frames_ = 0;
-  int icp_loops_ = 0;
+  int icp_loops_ = 0, loops_rejected_ = 0;
   // the previous frame's depth cloud and pose (depth_icp)
   DepthCloud last_cloud_;
   Eigen::Isometry3d last_pose_ = Eigen::Isometry3d::Identity();

@@ -52,6 +52,8 @@ struct Settings {
   // information scale (TrackerParams::loop_icp_params.information_scale)
   bool depth_icp = true, uav_depth_icp = false;
   double loop_icp_information_scale = 1.0;
+  // a loop closure the depth cannot align is refused (TrackerParams::loop_icp_verify)
+  bool loop_icp_verify = true;
   // > 0: depth-scaled inlier thresholds from the camera's depth noise and a keypoint sigma of
   // this many px (RansacParams::depth_noise, pixel_sigma); 0: the fixed thresholds above only
   double inlier_sigma_px = 0.0;
