@@ -3,8 +3,6 @@
 // prior filling what a single wall leaves free, and the tracker's LOST frames in front of a
 // plain wall placed by the depth instead of a drifting odometry.
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "acslam/sim/simulator.h"
 #include "acslam/sim/slam_adapters.h"
@@ -164,10 +162,8 @@ TEST(DepthIcp, OnASingleWallThePriorHoldsWhatTheWallLeavesFree) {
 // (LOST: nothing but the wall in view) and turns in front of it; the tracker with depth_icp
 // keeps its yaw from the wall's normal, the one without follows the odometry's drift.
 TEST(Tracker, DepthIcpHoldsTheYawWhileLostInFrontOfAPlainWall) {
-  std::ifstream in(sourceDir() + "/worlds/bare_wall_room.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  const auto w = sim::openWorld(writeWorld(text.str() + "odometry_noise: {per_m: 0.02, per_rad: 0.1}\n"));
+  const auto w = sim::openWorld(
+      writeWorld(readFile(sourceDir() + "/worlds/bare_wall_room.yaml") + "odometry_noise: {per_m: 0.02, per_rad: 0.1}\n"));
   sim::Simulator sim(*w, {0.01, 3});
   const sim::CameraSpec spec = w->spec.robots[0].camera;
   const PinholeCamera cam = sim::pinholeCamera(spec);

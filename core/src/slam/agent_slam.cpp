@@ -80,7 +80,8 @@ Matrix6d odometryIncrementInformation(const Pose2D& from, const Pose2D& to, cons
 TrackResult AgentSlam::process(const cv::Mat& gray, const cv::Mat& depth, double stamp, const Pose2D* odom_base) {
   auto t0 = Clock::now();
   RgbdFrame f = orb_.extract(gray, depth, camera_, stamp);
-  if (tracker_.params().depth_icp) f.cloud = buildDepthCloud(depth, camera_, params_.tracker.icp.cloud_step, params_.tracker.icp.depth_noise);
+  const DepthIcpParams& icp = params_.tracker.icp;
+  if (params_.tracker.depth_icp) f.cloud = buildDepthCloud(depth, camera_, icp.cloud_step, icp.depth_noise);
   Eigen::Isometry3d odom_T_cam;
   Matrix6d odom_info;
   const bool have_info = odom_base && have_last_odom_;

@@ -4,7 +4,7 @@
 // still holds the wall's plane: its normal in the camera fixes the camera's turn about the
 // vertical (yaw) and its distance the motion along the normal; what the geometry leaves free
 // (sliding along the wall) comes from the odometry, through the prior's information. On bench
-// slam's tour, the ground robots' re-anchor edges (keyframes after ten LOST seconds, placed by
+// slam's tour, the ground robots' re-anchor edges (keyframes after five LOST seconds, placed by
 // the odometry alone before) carried yaw errors up to 2 deg from turns in front of walls.
 #pragma once
 
