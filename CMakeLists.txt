@@ -61,6 +61,7 @@ add_library(acslam_core
   core/src/metrics/coverage.cpp
   core/src/metrics/map_quality.cpp
   core/src/metrics/oracle.cpp
+  core/src/metrics/trajectory_error.cpp
   core/src/mapping/octo_mapper.cpp
   core/src/slam/agent_slam.cpp
   core/src/slam/orb_features.cpp

@@ -11,6 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "acslam/metrics/trajectory_error.h"
+
 #include "test_helpers.h"
 
 using namespace acslam_test;
@@ -198,9 +200,11 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   const auto at = r.out.rfind("BENCH ");
   ASSERT_NE(at, std::string::npos) << r.out;
   const YAML::Node b = YAML::Load(r.out.substr(at + 6));
-  for (const char* k : {"ate_rmse_m", "ate_rmse_no_lc_m", "ate_kf_rmse_m", "ate_kf_rmse_no_lc_m", "loop_closures", "lost_events"})
+  for (const char* k : {"ate_rmse_m", "ate_rmse_no_lc_m", "ate_kf_rmse_m", "ate_kf_rmse_no_lc_m", "ate_aligned_rmse_m",
+                        "ate_aligned_rmse_no_lc_m", "ate_kf_aligned_rmse_m", "ate_kf_aligned_rmse_no_lc_m", "loop_closures", "lost_events"})
     ASSERT_EQ(b[k].size(), 3u) << k;
   std::map<std::string, std::pair<double, int>> se;  // agent -> squared errors, keyframes
+  std::map<std::string, std::pair<std::vector<acslam::Point2D>, std::vector<acslam::Point2D>>> kf_xy;  // estimate, truth
   std::ifstream kf(out + "/keyframes.csv");
   std::string line;
   std::getline(kf, line);
@@ -214,12 +218,19 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
     ASSERT_EQ(x.size(), 6u) << line;
     se[agent].first += (x[1] - x[4]) * (x[1] - x[4]) + (x[2] - x[5]) * (x[2] - x[5]);
     ++se[agent].second;
+    kf_xy[agent].first.push_back({x[1], x[2]});
+    kf_xy[agent].second.push_back({x[4], x[5]});
   }
   ASSERT_EQ(se.size(), 3u);
   const std::vector<std::string> agents = {"robot_0", "robot_1", "uav_0"};
   for (std::size_t i = 0; i < agents.size(); ++i) {
     ASSERT_GT(se[agents[i]].second, 5) << agents[i];
     EXPECT_NEAR(std::sqrt(se[agents[i]].first / se[agents[i]].second), b["ate_kf_rmse_m"][i].as<double>(), 2e-4) << agents[i];
+    // the aligned (TUM) ATE of the same keyframes, from the CSV's rounded figures
+    const double aligned = b["ate_kf_aligned_rmse_m"][i].as<double>();
+    EXPECT_NEAR(acslam::alignedAte2D(kf_xy[agents[i]].first, kf_xy[agents[i]].second).rmse, aligned, 2e-4) << agents[i];
+    EXPECT_LE(aligned, b["ate_kf_rmse_m"][i].as<double>() + 1e-6) << agents[i];
+    EXPECT_LE(b["ate_aligned_rmse_m"][i].as<double>(), b["ate_rmse_m"][i].as<double>() + 1e-6) << agents[i];
   }
   std::ifstream tr(out + "/trajectories.csv");
   std::getline(tr, line);

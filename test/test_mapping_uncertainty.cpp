@@ -1,5 +1,5 @@
 // Map merging, the IoU map (one test per cell rule of the paper's algorithm 1, the overlap
-// rectangle, N robots) and edge D-optimality on hand-computed matrices.
+// rectangle, N robots), edge D-optimality on hand-computed matrices, and the trajectory error.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -10,6 +10,7 @@
 #include "acslam/mapping/octo_mapper.h"
 #include "acslam/metrics/coverage.h"
 #include "acslam/metrics/map_quality.h"
+#include "acslam/metrics/trajectory_error.h"
 #include "acslam/errors.h"
 #include "acslam/slam/uncertainty.h"
 #include "test_helpers.h"
@@ -710,4 +711,40 @@ TEST(MapQuality, HandComputedImages) {
   EXPECT_LT(qr.mse, 0.01);
   EXPECT_GT(qr.ssim, 0.97);
   EXPECT_THROW(compareMaps(truth, GridMap(), {}), MapError);
+}
+
+TEST(TrajectoryError, AlignedAteRemovesARigidMotionOnly) {
+  // a true L-shaped path, and the estimate: that path turned by 2 deg about its start (a heading
+  // error made at the start) and moved 0.3 m
+  std::vector<Point2D> truth, est;
+  for (int i = 0; i <= 40; ++i) truth.push_back(i <= 20 ? Point2D{0.25 * i, 0.0} : Point2D{5.0, 0.25 * (i - 20)});
+  const double a = 2.0 * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  for (const Point2D& p : truth) est.push_back({c * p.x - s * p.y + 0.3, s * p.x + c * p.y - 0.1});
+  EXPECT_GT(rmse2D(est, truth), 0.2);  // in the start frame the whole offset counts
+  const AlignedAte al = alignedAte2D(est, truth);
+  EXPECT_NEAR(al.rmse, 0.0, 1e-9);
+  EXPECT_NEAR(al.yaw, -a, 1e-9);  // the inverse motion
+  EXPECT_EQ(al.n, truth.size());
+  // applying the alignment to an estimated position gives its true one
+  const double ca = std::cos(al.yaw), sa = std::sin(al.yaw);
+  EXPECT_NEAR(ca * est[30].x - sa * est[30].y + al.translation.x, truth[30].x, 1e-9);
+  EXPECT_NEAR(sa * est[30].x + ca * est[30].y + al.translation.y, truth[30].y, 1e-9);
+  // a shape error stays: an estimate stretched by 2 along a line (-1, 0, 1 -> -2, 0, 2) is
+  // best left unturned, and its residuals are 1, 0, 1: RMSE sqrt(2 / 3)
+  const AlignedAte st = alignedAte2D({{-2, 0}, {0, 0}, {2, 0}}, {{-1, 0}, {0, 0}, {1, 0}});
+  EXPECT_NEAR(st.rmse, std::sqrt(2.0 / 3.0), 1e-12);
+  EXPECT_NEAR(st.yaw, 0.0, 1e-12);
+  // the alignment never raises the error; noise leaves it between zero and the unaligned one
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 0.05);
+  for (Point2D& p : est) p.x += n(rng), p.y += n(rng);
+  const double aligned = alignedAte2D(est, truth).rmse;
+  EXPECT_GT(aligned, 0.02);
+  EXPECT_LT(aligned, 0.08);
+  EXPECT_LT(aligned, rmse2D(est, truth));
+  // hand-computed: one point off by (3, 4) of two gives 5 / sqrt(2) unaligned
+  EXPECT_NEAR(rmse2D({{3, 4}, {1, 1}}, {{0, 0}, {1, 1}}), 5.0 / std::sqrt(2.0), 1e-12);
+  EXPECT_THROW(alignedAte2D({{0, 0}}, {}), std::invalid_argument);
+  EXPECT_THROW(rmse2D({}, {{0, 0}}), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(alignedAte2D({}, {}).rmse, 0.0);
 }

@@ -25,6 +25,7 @@
 #include "acslam/report.h"
 #include "acslam/map_tools.h"
 #include "acslam/metrics/oracle.h"
+#include "acslam/metrics/trajectory_error.h"
 #include "acslam/sim/simulator.h"
 #include "acslam/mapping/grid_merge.h"
 #include "acslam/sim/slam_adapters.h"
@@ -743,6 +744,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   struct Agent {
     std::unique_ptr<acslam::AgentSlam> lc, nolc;
     std::vector<double> err_lc, err_nolc;
+    std::vector<acslam::Point2D> est_lc, est_nolc, truth_xy;  // per frame, for the aligned ATE
     std::map<double, std::pair<double, double>> truth_at;  // frame stamp -> true (x, y) in the start frame
     std::map<double, double> yaw_at;                        // frame stamp -> true yaw in the start frame
     Eigen::Matrix3d base_R_cam = Eigen::Matrix3d::Identity();
@@ -795,6 +797,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     a.err_lc.push_back(std::hypot(e_lc.x - truth.translation().x(), e_lc.y - truth.translation().y()));
     a.err_nolc.push_back(std::hypot(e_no.x - truth.translation().x(), e_no.y - truth.translation().y()));
     a.truth_at[f.stamp] = {truth.translation().x(), truth.translation().y()};
+    a.est_lc.push_back({e_lc.x, e_lc.y});
+    a.est_nolc.push_back({e_no.x, e_no.y});
+    a.truth_xy.push_back({truth.translation().x(), truth.translation().y()});
     a.yaw_at[f.stamp] = std::atan2(truth.linear()(1, 0), truth.linear()(0, 0));
     char row[400];
     std::snprintf(row, sizeof row, "%s,%.2f,%s,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", r.name.c_str(),
@@ -873,6 +878,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::cout << "world " << world->spec.name << ", " << o.duration << " s, SLAM at " << camera_settings.slam_rate
             << " Hz, 300 ORB features, depth noise 0.0012 z^2\n";
   std::string ate = "[", ate_no = "[", ate_kf = "[", ate_kf_no = "[", lcs = "[", lost = "[";
+  std::string ate_al = "[", ate_al_no = "[", ate_kf_al = "[", ate_kf_al_no = "[";
   // per frame: the estimate with and without loop closure, the truth and the odometry, all in
   // the agent's start frame; per keyframe: its final estimate (after every loop closure) and the truth
   std::ofstream traj(o.out + "/trajectories.csv"), kfcsv(o.out + "/keyframes.csv");
@@ -897,6 +903,20 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       return e;
     };
     const double k_lc = rmse(kf_errors(*a.lc)), k_no = rmse(kf_errors(*a.nolc));
+    // the same trajectories' ATE as the TUM RGB-D benchmark defines it (the best rigid motion
+    // removed first, acslam/metrics/trajectory_error.h)
+    auto kf_aligned = [&](const acslam::AgentSlam& slam) {
+      std::vector<acslam::Point2D> e, t;
+      for (const auto& [stamp, pose] : slam.keyframeBasePoses()) {
+        const auto it = a.truth_at.find(stamp);
+        if (it == a.truth_at.end()) continue;
+        e.push_back({pose.x, pose.y});
+        t.push_back({it->second.first, it->second.second});
+      }
+      return acslam::alignedAte2D(e, t);
+    };
+    const acslam::AlignedAte al_lc = acslam::alignedAte2D(a.est_lc, a.truth_xy), al_no = acslam::alignedAte2D(a.est_nolc, a.truth_xy);
+    const acslam::AlignedAte alk_lc = kf_aligned(*a.lc), alk_no = kf_aligned(*a.nolc);
     for (const std::string& row : a.rows) traj << row << "\n";
     for (const auto& [stamp, pose] : a.lc->keyframeBasePoses()) {
       const auto it = a.truth_at.find(stamp);
@@ -913,6 +933,10 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
               << std::setprecision(3) << "; per frame: tracking " << 1000 * tm.tracking_s / std::max(1L, tm.frames)
               << " ms, mapping " << 1000 * tm.mapping_s / std::max(1L, tm.frames) << " ms (" << tm.rebuilds
               << " rebuilds, " << tm.rebuild_s << " s), projection " << 1000 * tm.projection_s / std::max(1L, tm.projections) << " ms per update\n";
+    std::cout << "    aligned ATE (TUM benchmark: the best rigid motion removed first): online " << al_lc.rmse
+              << " m (no loop closure " << al_no.rmse << " m), keyframe trajectory " << alk_lc.rmse << " m (" << alk_no.rmse
+              << " m); the keyframe trajectory's alignment turns it by " << std::setprecision(2) << alk_lc.yaw * 180 / M_PI
+              << " deg and moves it by " << std::setprecision(3) << std::hypot(alk_lc.translation.x, alk_lc.translation.y) << " m\n";
     // Edge calibration: per edge type, each edge's yaw error against the true relative pose of
     // its keyframes, and the yaw standard deviation its information claims (the marginal of the
     // rotation about the world's vertical, in the camera frame); calibrated informations give a
@@ -958,6 +982,10 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     ate_no += sep + std::to_string(r_no);
     ate_kf += sep + std::to_string(k_lc);
     ate_kf_no += sep + std::to_string(k_no);
+    ate_al += sep + std::to_string(al_lc.rmse);
+    ate_al_no += sep + std::to_string(al_no.rmse);
+    ate_kf_al += sep + std::to_string(alk_lc.rmse);
+    ate_kf_al_no += sep + std::to_string(alk_no.rmse);
     lcs += sep + std::to_string(a.lc->tracker().loopClosures());
     lost += sep + std::to_string(a.lc->tracker().lostEvents());
   }
@@ -989,6 +1017,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::cout << "BENCH {\"bench\": \"slam\", \"world\": \"" << jsonEscape(world->spec.name) << "\", \"sim_s\": "
             << o.duration << ", \"wall_s\": " << wall << ", \"rtf\": " << o.duration / wall << ", \"ate_rmse_m\": " << ate
             << "], \"ate_rmse_no_lc_m\": " << ate_no << "], \"ate_kf_rmse_m\": " << ate_kf << "], \"ate_kf_rmse_no_lc_m\": " << ate_kf_no
+            << "], \"ate_aligned_rmse_m\": " << ate_al << "], \"ate_aligned_rmse_no_lc_m\": " << ate_al_no
+            << "], \"ate_kf_aligned_rmse_m\": " << ate_kf_al << "], \"ate_kf_aligned_rmse_no_lc_m\": " << ate_kf_al_no
             << "], \"loop_closures\": " << lcs << "], \"lost_events\": " << lost
             << "], \"coverage_pct\": " << coverage << ", \"agreement_pct\": " << (known ? 100.0 * agree / known : 0.0)
             << ", \"peak_rss_mb\": " << peakRssMb() << "}" << std::endl;
