@@ -261,7 +261,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_options(test_fuzz_regressions PRIVATE ${ACSLAM_WARNINGS})
   target_link_libraries(test_fuzz_regressions acslam_experiment acslam_sim acslam_core yaml-cpp gtest_main)
   # Through pluginlib (needs the package environment, no master) and through the CLI binary.
-  foreach(t test_plugin_conformance test_cli test_campaign test_ros_conversions)
+  foreach(t test_plugin_conformance test_cli test_campaign test_ros_conversions test_slam_tour)
     catkin_add_gtest(${t} test/${t}.cpp)
     add_dependencies(acslam_unit_tests ${t})
     target_compile_definitions(${t} PRIVATE ${ACSLAM_TEST_DEFS}

@@ -203,6 +203,8 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
   for (const char* k : {"ate_rmse_m", "ate_rmse_no_lc_m", "ate_kf_rmse_m", "ate_kf_rmse_no_lc_m", "ate_aligned_rmse_m",
                         "ate_aligned_rmse_no_lc_m", "ate_kf_aligned_rmse_m", "ate_kf_aligned_rmse_no_lc_m", "loop_closures", "lost_events"})
     ASSERT_EQ(b[k].size(), 3u) << k;
+  for (const char* k : {"rtf", "peak_rss_mb", "coverage_pct", "merged_ssim", "merged_mse", "empty_map_ssim"})
+    EXPECT_GT(b[k].as<double>(), 0.0) << k;
   std::map<std::string, std::pair<double, int>> se;  // agent -> squared errors, keyframes
   std::map<std::string, std::pair<std::vector<acslam::Point2D>, std::vector<acslam::Point2D>>> kf_xy;  // estimate, truth
   std::ifstream kf(out + "/keyframes.csv");

@@ -24,6 +24,7 @@
 #include "acslam/memory_tuning.h"
 #include "acslam/report.h"
 #include "acslam/map_tools.h"
+#include "acslam/metrics/map_quality.h"
 #include "acslam/metrics/oracle.h"
 #include "acslam/metrics/trajectory_error.h"
 #include "acslam/sim/simulator.h"
@@ -867,6 +868,12 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
       free_seen += v == 0 && t == 0;
     }
   const double coverage = 100.0 * free_seen * merged.cellArea() / world->free_area_m2;
+  // the paper's map-quality figures (acslam/metrics/map_quality.h) of the merged map against the
+  // truth, through robot_0's known start pose, and an empty map's in the same frame: SSIM
+  // rewards uniform regions, so the empty map's score is the floor to compare with
+  const acslam::MapQuality quality = acslam::compareMaps(merged, gt, r0);
+  const acslam::MapQuality empty_quality =
+      acslam::compareMaps(acslam::GridMap(merged.width(), merged.height(), merged.resolution(), merged.origin()), gt, r0);
   std::ostringstream js;
   js << std::fixed << std::setprecision(4);
   std::cout << std::fixed << std::setprecision(3);
@@ -990,7 +997,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     lost += sep + std::to_string(a.lc->tracker().lostEvents());
   }
   std::cout << "merged map: " << std::setprecision(1) << coverage << " % of the free floor seen, "
-            << (known ? 100.0 * agree / known : 0.0) << " % of known cells agree with the ground truth\n";
+            << (known ? 100.0 * agree / known : 0.0) << " % of known cells agree with the ground truth; against the truth SSIM "
+            << std::setprecision(3) << quality.ssim << ", MSE " << quality.mse << ", NCC " << quality.ncc << " (an empty map: SSIM "
+            << empty_quality.ssim << ", MSE " << empty_quality.mse << ")\n";
   std::cout << "wall " << std::setprecision(2) << wall << " s (sim + SLAM + mapping), real-time factor " << o.duration / wall
             << "; peak RSS " << peakRssMb() << " MB\n";
   cv::imwrite(o.out + "/merged_map.png", acslam::renderMap(merged, 2));
@@ -1021,6 +1030,8 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
             << "], \"ate_kf_aligned_rmse_m\": " << ate_kf_al << "], \"ate_kf_aligned_rmse_no_lc_m\": " << ate_kf_al_no
             << "], \"loop_closures\": " << lcs << "], \"lost_events\": " << lost
             << "], \"coverage_pct\": " << coverage << ", \"agreement_pct\": " << (known ? 100.0 * agree / known : 0.0)
+            << ", \"merged_ssim\": " << quality.ssim << ", \"merged_mse\": " << quality.mse << ", \"merged_ncc\": " << quality.ncc
+            << ", \"empty_map_ssim\": " << empty_quality.ssim << ", \"empty_map_mse\": " << empty_quality.mse
             << ", \"peak_rss_mb\": " << peakRssMb() << "}" << std::endl;
   return 0;
 }
