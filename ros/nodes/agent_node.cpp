@@ -18,6 +18,8 @@
 // <robot>/odom, <robot>/scan, /acslam/agent_status, /acslam/merged_map, /acslam/team_map,
 // /acslam/iou_map. Publishes: <robot>/map (its grid, frame <robot>/map, latched),
 // <robot>/frontiers (acslam/FrontierArray, common frame), <robot>/pose_graph (acslam/SlamGraph),
+// <robot>/map_points (sensor_msgs/PointCloud2: every keyframe's ORB map points at its current
+// pose, frame <robot>/map, latched; built only while someone subscribes),
 // <robot>/plan (nav_msgs/Path), <robot>/goal_events (acslam/GoalRecord: each goal when issued and
 // when it ends), <robot>/cmd_vel, /acslam/agent_status (acslam/AgentStatus).
 // Exit code 2 for a bad parameter or preset (the message names it), 1 for another error.
@@ -45,6 +47,7 @@
 #include "acslam/ros/conversions.h"
 #include "acslam/ros/distributed.h"
 #include "acslam/ros/experiment_launcher.h"
+#include "acslam/ros/slam_conversions.h"
 #include "acslam/sim/slam_adapters.h"
 #include "acslam/slam/agent_slam.h"
 #include "acslam/slam/uncertainty.h"
@@ -140,6 +143,7 @@ class Agent {
     map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>(ns + "map", 1, true);
     frontiers_pub_ = nh.advertise<FrontierArray>(ns + "frontiers", 2);
     graph_pub_ = nh.advertise<SlamGraph>(ns + "pose_graph", 1, true);
+    points_pub_ = nh.advertise<sensor_msgs::PointCloud2>(ns + "map_points", 1, true);
     plan_pub_ = nh.advertise<nav_msgs::Path>(ns + "plan", 1, true);
     goal_pub_ = nh.advertise<acslam::GoalRecord>(ns + "goal_events", 50);
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>(ns + "cmd_vel", 1);
@@ -464,6 +468,8 @@ class Agent {
       m.edges.push_back(x);
     }
     graph_pub_.publish(m);
+    if (points_pub_.getNumSubscribers() > 0)
+      points_pub_.publish(toPointCloud(mapPoints(slam_->tracker().keyframes()), dist::slamFrame(robot_), now));
   }
 
   void publishStatus(double t) {
@@ -542,7 +548,7 @@ class Agent {
   RangeScan scan_;
   double next_decision_ = 0;
   long cycles_ = 0;
-  ros::Publisher map_pub_, frontiers_pub_, graph_pub_, plan_pub_, goal_pub_, cmd_pub_, status_pub_;
+  ros::Publisher map_pub_, frontiers_pub_, graph_pub_, points_pub_, plan_pub_, goal_pub_, cmd_pub_, status_pub_;
   std::vector<std::pair<double, std::string>> goal_sent_;  // per goal_log entry: t_end and outcome last published
   std::vector<ros::Subscriber> subs_;
 };

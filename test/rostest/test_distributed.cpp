@@ -15,6 +15,8 @@
 #include <geometry_msgs/Twist.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_msgs/String.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -96,7 +98,22 @@ void killNode(const std::string& node) {
 
 TEST(Distributed, TwoRobotsExploreTheTwoRooms) {
   Session run;
+  // robot_0's ORB map points (latched, built while someone subscribes): the last cloud of the run
+  sensor_msgs::PointCloud2 cloud;
+  int clouds = 0;
+  ros::Subscriber points = run.nh.subscribe<sensor_msgs::PointCloud2>("/robot_0/map_points", 2, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
+    cloud = *m;
+    ++clouds;
+  });
   const YAML::Node s = run.finish(param("timeout", 240));
+  EXPECT_GT(clouds, 1);
+  EXPECT_EQ(cloud.header.frame_id, "robot_0/map");
+  EXPECT_GT(cloud.width * cloud.height, 500u);
+  // the points lie in the two rooms (8 x 4 m, walls 2.5 m high; the frame is robot_0's start)
+  std::size_t inside = 0, n = 0;
+  for (sensor_msgs::PointCloud2ConstIterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z"); x != x.end(); ++x, ++y, ++z, ++n)
+    inside += std::fabs(*x) < 9 && std::fabs(*y) < 9 && *z > -0.5 && *z < 3.0;
+  EXPECT_GT(inside, 0.95 * static_cast<double>(n));
   if (!s) return;
   EXPECT_EQ(s["world"].as<std::string>(), "two_rooms");
   for (const auto& kv : s["ate_rmse_m"]) EXPECT_LT(kv.second.as<double>(), 1.0) << kv.first.as<std::string>();
