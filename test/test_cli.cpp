@@ -271,6 +271,28 @@ TEST(SimCli, SlamBenchmarkWritesTrajectoriesAndTheKeyframeAte) {
     EXPECT_GT(cv::countNonZero(half == 255), 1000);
     EXPECT_GT(cv::countNonZero(half == 0), 100);
   }
+  // the plot of the same directory (scripts/slam_plot.py, which scripts/acslam bench slam runs):
+  // three agents' columns; a CSV with a non-number is one line naming the file and the line
+  const std::string plot = "/usr/bin/python3 " + sourceDir() + "/scripts/slam_plot.py ";
+  const auto p = runCommand(plot + out);
+  ASSERT_EQ(p.exit_code, 0) << p.out;
+  const cv::Mat traj_png = cv::imread(out + "/trajectories.png");
+  ASSERT_FALSE(traj_png.empty()) << p.out;
+  EXPECT_GT(traj_png.cols, 3 * traj_png.rows / 2);  // three columns of 5.2 x 9 in
+  {
+    std::ifstream in(out + "/trajectories.csv");
+    std::ofstream bad(out + "/bad.csv");
+    std::string l;
+    for (int k = 0; std::getline(in, l); ++k) bad << (k == 5 ? l.substr(0, l.find(',')) + ",oops" + l.substr(l.find(',', l.find(',') + 1)) : l) << "\n";
+  }
+  const std::string bad_dir = makeTempDir();
+  std::filesystem::copy_file(out + "/bad.csv", bad_dir + "/trajectories.csv");
+  std::filesystem::copy_file(out + "/keyframes.csv", bad_dir + "/keyframes.csv");
+  const auto pb = runCommand(plot + bad_dir);
+  EXPECT_EQ(pb.exit_code, 2) << pb.out;
+  EXPECT_EQ(lines(pb.out), 1u) << pb.out;
+  EXPECT_NE(pb.out.find("trajectories.csv: line 6"), std::string::npos) << pb.out;
+  EXPECT_EQ(runCommand(plot + makeTempDir()).exit_code, 2);
   for (const char* bad : {"--odom-fusion-gate x", "--odom-fusion-gate -1", "--odom-fusion-gate", "--uav-inlier-threshold 0",
                           "--uav-inlier-threshold 2", "--uav-inlier-threshold", "--uav-heading sideways", "--inlier-threshold -0.1",
                           "--inlier-sigma-px 0", "--min-inliers 2", "--min-inliers 12.5", "--min-inliers",
