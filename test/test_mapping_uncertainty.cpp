@@ -747,4 +747,8 @@ TEST(TrajectoryError, AlignedAteRemovesARigidMotionOnly) {
   EXPECT_THROW(alignedAte2D({{0, 0}}, {}), std::invalid_argument);
   EXPECT_THROW(rmse2D({}, {{0, 0}}), std::invalid_argument);
   EXPECT_DOUBLE_EQ(alignedAte2D({}, {}).rmse, 0.0);
+  // one position: no rotation to fit, the identity, the plain error
+  const AlignedAte one = alignedAte2D({{1, 2}}, {{0, 0}});
+  EXPECT_NEAR(one.rmse, std::sqrt(5.0), 1e-12);
+  EXPECT_DOUBLE_EQ(one.yaw, 0.0);
 }

@@ -2,7 +2,7 @@
 // merged map of the two ground robots and the UAV matches the ground truth (SSIM above 0.50,
 // where an empty map scores 0.469; MSE below 0.8 of the empty map's), and every agent's final
 // keyframe trajectory is within the 0.10 m ATE target (aligned, the TUM benchmark's ATE). Takes
-// about 30 s, so the sanitized CI run leaves it out (scripts/acslam test --sanitize --quick).
+// about 21 s, so the sanitized CI run leaves it out (scripts/acslam test --sanitize --quick).
 #include <cstdio>
 #include <fstream>
 
@@ -20,7 +20,7 @@ TEST(SlamTour, MergedMapMatchesTheTruthAndTheAteTargetHolds) {
   const auto at = r.out.rfind("BENCH ");
   ASSERT_NE(at, std::string::npos) << r.out;
   const YAML::Node b = YAML::Load(r.out.substr(at + 6));
-  // the map: seeds 1 - 7 gave SSIM 0.514 - 0.583 and MSE 0.155 - 0.172 at b6e0522
+  // the map: seeds 1 - 7 gave SSIM 0.514 - 0.583 and MSE 0.155 - 0.172 at b4eecf0 (seed 1: 0.524, 0.163)
   const double ssim = b["merged_ssim"].as<double>(), empty_ssim = b["empty_map_ssim"].as<double>();
   EXPECT_GT(ssim, 0.50) << r.out;
   EXPECT_GT(ssim, empty_ssim + 0.03) << r.out;

@@ -1030,8 +1030,9 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
             << "], \"ate_kf_aligned_rmse_m\": " << ate_kf_al << "], \"ate_kf_aligned_rmse_no_lc_m\": " << ate_kf_al_no
             << "], \"loop_closures\": " << lcs << "], \"lost_events\": " << lost
             << "], \"coverage_pct\": " << coverage << ", \"agreement_pct\": " << (known ? 100.0 * agree / known : 0.0)
-            << ", \"merged_ssim\": " << quality.ssim << ", \"merged_mse\": " << quality.mse << ", \"merged_ncc\": " << quality.ncc
-            << ", \"empty_map_ssim\": " << empty_quality.ssim << ", \"empty_map_mse\": " << empty_quality.mse
+            << std::setprecision(4) << ", \"merged_ssim\": " << quality.ssim << ", \"merged_mse\": " << quality.mse
+            << ", \"merged_ncc\": " << quality.ncc << ", \"empty_map_ssim\": " << empty_quality.ssim
+            << ", \"empty_map_mse\": " << empty_quality.mse << std::setprecision(2)
             << ", \"peak_rss_mb\": " << peakRssMb() << "}" << std::endl;
   return 0;
 }

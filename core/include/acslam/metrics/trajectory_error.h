@@ -5,10 +5,10 @@
 // Two forms. In the start frame (`rmse2D`): the estimate is compared as it is; every agent
 // starts at its known pose, and the maps are merged through those poses, so an error of heading
 // made early (which no loop closure can observe) counts at every later position. Aligned
-// (`alignedAte2D`): the ATE of the TUM RGB-D benchmark (Sturm et al., IROS 2012, the figure
-// ORB-SLAM2's RGB-D evaluation reports): first the rigid motion that maps the estimated
-// positions onto the true ones with the least squared distance (Horn's closed form, here a
-// rotation about the vertical and a translation), then the RMSE of what remains. It measures the
+// (`alignedAte2D`): the ATE of the TUM RGB-D benchmark (Sturm et al., IROS 2012): first the
+// rigid motion that maps the estimated positions onto the true ones with the least squared
+// distance (Horn's closed form; the benchmark's in 3D, here in the plane: a rotation about the
+// vertical and a translation), then the RMSE of what remains. It measures the
 // trajectory's shape, not where the whole of it was placed.
 #pragma once
 
