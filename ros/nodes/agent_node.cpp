@@ -19,7 +19,8 @@
 // /acslam/iou_map. Publishes: <robot>/map (its grid, frame <robot>/map, latched),
 // <robot>/frontiers (acslam/FrontierArray, common frame), <robot>/pose_graph (acslam/SlamGraph),
 // <robot>/map_points (sensor_msgs/PointCloud2: every keyframe's ORB map points at its current
-// pose, frame <robot>/map, latched; built only while someone subscribes),
+// pose, frame <robot>/map, with the pose graph every fifth decision cycle while someone
+// subscribes),
 // <robot>/plan (nav_msgs/Path), <robot>/goal_events (acslam/GoalRecord: each goal when issued and
 // when it ends), <robot>/cmd_vel, /acslam/agent_status (acslam/AgentStatus).
 // Exit code 2 for a bad parameter or preset (the message names it), 1 for another error.
@@ -143,7 +144,9 @@ class Agent {
     map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>(ns + "map", 1, true);
     frontiers_pub_ = nh.advertise<FrontierArray>(ns + "frontiers", 2);
     graph_pub_ = nh.advertise<SlamGraph>(ns + "pose_graph", 1, true);
-    points_pub_ = nh.advertise<sensor_msgs::PointCloud2>(ns + "map_points", 1, true);
+    // not latched: the cloud is built only while someone subscribes, so a latched one could be
+    // any age for the next subscriber
+    points_pub_ = nh.advertise<sensor_msgs::PointCloud2>(ns + "map_points", 1);
     plan_pub_ = nh.advertise<nav_msgs::Path>(ns + "plan", 1, true);
     goal_pub_ = nh.advertise<acslam::GoalRecord>(ns + "goal_events", 50);
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>(ns + "cmd_vel", 1);

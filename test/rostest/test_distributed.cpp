@@ -98,7 +98,7 @@ void killNode(const std::string& node) {
 
 TEST(Distributed, TwoRobotsExploreTheTwoRooms) {
   Session run;
-  // robot_0's ORB map points (latched, built while someone subscribes): the last cloud of the run
+  // robot_0's ORB map points (published while someone subscribes): the last cloud of the run
   sensor_msgs::PointCloud2 cloud;
   int clouds = 0;
   ros::Subscriber points = run.nh.subscribe<sensor_msgs::PointCloud2>("/robot_0/map_points", 2, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
@@ -109,10 +109,11 @@ TEST(Distributed, TwoRobotsExploreTheTwoRooms) {
   EXPECT_GT(clouds, 1);
   EXPECT_EQ(cloud.header.frame_id, "robot_0/map");
   EXPECT_GT(cloud.width * cloud.height, 500u);
-  // the points lie in the two rooms (8 x 4 m, walls 2.5 m high; the frame is robot_0's start)
+  // the points lie in the two rooms: x 0 - 8, y 0 - 4 m in the world, walls 2.5 m high, seen
+  // from robot_0's start (1.5, 2.0, yaw 0; worlds/two_rooms.yaml), 0.3 m of margin
   std::size_t inside = 0, n = 0;
   for (sensor_msgs::PointCloud2ConstIterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z"); x != x.end(); ++x, ++y, ++z, ++n)
-    inside += std::fabs(*x) < 9 && std::fabs(*y) < 9 && *z > -0.5 && *z < 3.0;
+    inside += *x > -1.8 && *x < 6.8 && *y > -2.3 && *y < 2.3 && *z > -0.5 && *z < 3.0;
   EXPECT_GT(inside, 0.95 * static_cast<double>(n));
   if (!s) return;
   EXPECT_EQ(s["world"].as<std::string>(), "two_rooms");
