@@ -471,8 +471,18 @@ class Agent {
       m.edges.push_back(x);
     }
     graph_pub_.publish(m);
-    if (points_pub_.getNumSubscribers() > 0)
-      points_pub_.publish(toPointCloud(mapPoints(slam_->tracker().keyframes()), dist::slamFrame(robot_), now));
+    if (points_pub_.getNumSubscribers() > 0) {
+      // keyframes move only when a loop closure optimises the graph: the cloud is rebuilt when
+      // keyframes were added or a closure happened, else the last one goes out again
+      const Tracker& tr = slam_->tracker();
+      const std::pair<std::size_t, int> version{tr.keyframes().size(), tr.loopClosures()};
+      if (version != cloud_version_) {
+        cloud_ = toPointCloud(mapPoints(tr.keyframes()), dist::slamFrame(robot_), now);
+        cloud_version_ = version;
+      }
+      cloud_.header.stamp = now;
+      points_pub_.publish(cloud_);
+    }
   }
 
   void publishStatus(double t) {
@@ -552,6 +562,8 @@ class Agent {
   double next_decision_ = 0;
   long cycles_ = 0;
   ros::Publisher map_pub_, frontiers_pub_, graph_pub_, points_pub_, plan_pub_, goal_pub_, cmd_pub_, status_pub_;
+  sensor_msgs::PointCloud2 cloud_;  // map_points: the last cloud and the (keyframes, loop closures) it was built at
+  std::pair<std::size_t, int> cloud_version_{0, -1};
   std::vector<std::pair<double, std::string>> goal_sent_;  // per goal_log entry: t_end and outcome last published
   std::vector<ros::Subscriber> subs_;
 };
