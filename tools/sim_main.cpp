@@ -744,8 +744,7 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   std::vector<std::size_t> route_next(sim.agents(), 0);
   struct Agent {
     std::unique_ptr<acslam::AgentSlam> lc, nolc;
-    std::vector<double> err_lc, err_nolc;
-    std::vector<acslam::Point2D> est_lc, est_nolc, truth_xy;  // per frame, for the aligned ATE
+    std::vector<acslam::Point2D> est_lc, est_nolc, truth_xy;  // per frame: the estimates and the truth (start frame)
     std::map<double, std::pair<double, double>> truth_at;  // frame stamp -> true (x, y) in the start frame
     std::map<double, double> yaw_at;                        // frame stamp -> true yaw in the start frame
     Eigen::Matrix3d base_R_cam = Eigen::Matrix3d::Identity();
@@ -795,8 +794,6 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
     const auto s = sim.truth(i);
     const Eigen::Isometry3d truth = acslam::sim::planarIsometry(r.pose.x, r.pose.y, r.pose.yaw).inverse() * acslam::sim::planarIsometry(s.x, s.y, s.yaw);
     const auto e_lc = a.lc->basePose(), e_no = a.nolc->basePose();
-    a.err_lc.push_back(std::hypot(e_lc.x - truth.translation().x(), e_lc.y - truth.translation().y()));
-    a.err_nolc.push_back(std::hypot(e_no.x - truth.translation().x(), e_no.y - truth.translation().y()));
     a.truth_at[f.stamp] = {truth.translation().x(), truth.translation().y()};
     a.est_lc.push_back({e_lc.x, e_lc.y});
     a.est_nolc.push_back({e_no.x, e_no.y});
@@ -893,37 +890,29 @@ int cmdBenchSlam(const std::vector<std::string>& args) {
   traj << "agent,t,state,x,y,yaw,no_lc_state,no_lc_x,no_lc_y,no_lc_yaw,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw\n";
   kfcsv << "agent,t,x,y,yaw,true_x,true_y\n" << std::fixed;
   for (std::size_t i = 0; i < sim.agents(); ++i) {
-    auto rmse = [](const std::vector<double>& e) {
-      double s = 0;
-      for (double x : e) s += x * x;
-      return e.empty() ? 0.0 : std::sqrt(s / e.size());
-    };
     const auto& a = agents[i];
     const auto& tm = a.lc->timing();
-    const double r_lc = rmse(a.err_lc), r_no = rmse(a.err_nolc);
-    auto kf_errors = [&](const acslam::AgentSlam& slam) {
-      std::vector<double> e;
-      for (const auto& [stamp, pose] : slam.keyframeBasePoses()) {
-        const auto it = a.truth_at.find(stamp);
-        if (it != a.truth_at.end()) e.push_back(std::hypot(pose.x - it->second.first, pose.y - it->second.second));
-      }
-      return e;
+    // the keyframes' final positions and the truth at their stamps
+    struct Pairs {
+      std::vector<acslam::Point2D> est, truth;
     };
-    const double k_lc = rmse(kf_errors(*a.lc)), k_no = rmse(kf_errors(*a.nolc));
-    // the same trajectories' ATE as the TUM RGB-D benchmark defines it (the best rigid motion
-    // removed first, acslam/metrics/trajectory_error.h)
-    auto kf_aligned = [&](const acslam::AgentSlam& slam) {
-      std::vector<acslam::Point2D> e, t;
+    auto kf_pairs = [&](const acslam::AgentSlam& slam) {
+      Pairs p;
       for (const auto& [stamp, pose] : slam.keyframeBasePoses()) {
         const auto it = a.truth_at.find(stamp);
         if (it == a.truth_at.end()) continue;
-        e.push_back({pose.x, pose.y});
-        t.push_back({it->second.first, it->second.second});
+        p.est.push_back({pose.x, pose.y});
+        p.truth.push_back({it->second.first, it->second.second});
       }
-      return acslam::alignedAte2D(e, t);
+      return p;
     };
+    const Pairs kf_lc = kf_pairs(*a.lc), kf_no = kf_pairs(*a.nolc);
+    // in the start frame, and aligned as the TUM RGB-D benchmark does (the best rigid motion
+    // removed first; acslam/metrics/trajectory_error.h)
+    const double r_lc = acslam::rmse2D(a.est_lc, a.truth_xy), r_no = acslam::rmse2D(a.est_nolc, a.truth_xy);
+    const double k_lc = acslam::rmse2D(kf_lc.est, kf_lc.truth), k_no = acslam::rmse2D(kf_no.est, kf_no.truth);
     const acslam::AlignedAte al_lc = acslam::alignedAte2D(a.est_lc, a.truth_xy), al_no = acslam::alignedAte2D(a.est_nolc, a.truth_xy);
-    const acslam::AlignedAte alk_lc = kf_aligned(*a.lc), alk_no = kf_aligned(*a.nolc);
+    const acslam::AlignedAte alk_lc = acslam::alignedAte2D(kf_lc.est, kf_lc.truth), alk_no = acslam::alignedAte2D(kf_no.est, kf_no.truth);
     for (const std::string& row : a.rows) traj << row << "\n";
     for (const auto& [stamp, pose] : a.lc->keyframeBasePoses()) {
       const auto it = a.truth_at.find(stamp);
